@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Run every check: install what is missing, lint, build, every gtest and rostest.
+# The verdict comes from catkin_test_results (catkin's run_tests exits 0 even when tests fail).
+# Last line: "N passed, N failed" (test cases); exit status non-zero if anything failed.
+set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+cd "$WS"
+
+bash ci/install_deps.sh || { echo "0 passed, 1 failed"; exit 1; }
+
+rm -rf build/lint_results
+bash ci/lint.sh build/lint_results
+lint_status=$?
+
+if ! bash ci/build.sh; then
+  echo "build failed"
+  echo "0 passed, 1 failed"
+  exit 1
+fi
+ws_source
+
+# Old results would be counted again: start from none.
+find build -path '*/test_results/*' \( -name '*.xml' -o -name '*.txt' \) -delete 2>/dev/null || true
+# One package at a time: rostests of different packages must not share a master port or the CPU.
+catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD_JOBS:-$(nproc)}" -p 1 \
+  --catkin-make-args run_tests -- $(catkin list --unformatted --quiet)
+run_status=$?  # non-zero when a test target failed to build or a test binary crashed before writing results
+
+echo
+echo "===== catkin_test_results ====="
+results=$(catkin_test_results --all build 2>&1)
+verdict=$?
+echo "$results" | grep -v -E ': 0 tests, 0 errors, 0 failures, 0 skipped$|^Skipping ' | tail -80
+[ "$lint_status" -eq 0 ] || echo "lint found problems (see above)"
+extra=0
+[ "$run_status" -eq 0 ] || { echo "run_tests failed to build or run some tests (see above)"; extra=1; }
+count=$(python3 ci/count_results.py --extra-failed "$extra" build)
+count_status=$?
+[ "$count_status" -eq 0 ] || [ "$verdict" -ne 0 ] || echo "no passing test case was found"
+echo "$count"
+[ "$verdict" -eq 0 ] && [ "$count_status" -eq 0 ] && [ "$lint_status" -eq 0 ] && [ "$run_status" -eq 0 ]

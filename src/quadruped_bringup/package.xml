@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>quadruped_bringup</name>
+  <version>0.1.0</version>
+  <description>Launch files (robot, simulator, recording) and every parameter YAML of the quadruped stack.</description>
+  <maintainer email="dev@quadruped-assist.invalid">Quadruped assist developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>python3-yaml</test_depend>
+</package>
