@@ -1,0 +1,196 @@
+// The ROS-free walking controller: pattern generator, foot trajectories, command conditioning,
+// heading correction, stand-up / sit-down and gait odometry. One update() per control cycle with the
+// time and the measured joint angles of that cycle; returns the four foot targets (centres of the foot
+// spheres) in base_link.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "quadruped_gait/command_filter.h"
+#include "quadruped_gait/foot_trajectory.h"
+#include "quadruped_gait/heading.h"
+#include "quadruped_gait/phase_generator.h"
+
+namespace quadruped_gait
+{
+// Foot position in base_link of leg `leg` for its joint angles q (hip_roll, hip_pitch, knee) [rad].
+using ForwardKinematics = std::function<Eigen::Vector3d(std::size_t leg, const Eigen::Vector3d& q)>;
+using LegJoints = std::array<Eigen::Vector3d, kLegs>;
+
+struct GaitParams
+{
+  double period = 0.0;                              // T [s]
+  GaitPattern pattern;                              // offsets and duty factor
+  double step_height = 0.0;                         // Delta h [m]
+  double body_height = 0.0;                         // h: base_link above the ground [m]
+  double foot_radius = 0.0;                         // radius of the foot sphere [m]; stance foot z = -(h - r)
+  std::array<Eigen::Vector2d, kLegs> nominal_xy{};  // nominal stance foot x, y in base_link [m]
+  double heading_gain = 0.0;                        // K_theta [1/s]
+  bool heading_correction = true;
+  double imu_timeout = 0.0;  // [s] older IMU data: open loop
+  double cmd_timeout = 0.0;  // [s] no /cmd_vel for this long: stop
+  VelocityLimits limits;
+  double max_yaw_rate_demand = 0.0;  // |omega_d| limit after heading correction [rad/s]
+  double stand_up_duration = 0.0;    // [s]
+  double sit_down_duration = 0.0;    // [s]
+  double sit_body_height = 0.0;      // body height when sat [m]
+  double body_height_rate = 0.0;     // max rate of body height changes [m/s]
+  double max_dt = 0.0;               // longer gaps between cycles are clamped to this [s]
+};
+// Throws std::invalid_argument naming the bad parameter.
+void validateParams(const GaitParams& params);
+
+enum class Mode
+{
+  kWaiting,     // no measured joints yet: no targets
+  kStandingUp,  // interpolating from the measured pose to the nominal stance
+  kStanding,    // all feet down at the nominal stance
+  kWalking,
+  kStopping,  // zero command: stepping until every foot is back at the nominal stance
+  kSitting,
+  kSat
+};
+const char* modeName(Mode mode);  // names of quadruped_msgs/GaitState.mode
+
+struct FootTargets
+{
+  std::array<Eigen::Vector3d, kLegs> position{};  // base_link [m]
+  std::array<bool, kLegs> in_stance{};
+  std::array<double, kLegs> phase{};  // phi_i in [0, 1)
+};
+
+class GaitController
+{
+public:
+  GaitController(const GaitParams& params, ForwardKinematics fk);
+
+  // Inputs (t [s], same clock as update()). Return false if rejected (non-finite).
+  bool setCommand(double t, double vx, double vy, double wz);
+  bool setImuOrientation(double t, double qw, double qx, double qy, double qz);
+
+  // One control cycle at time t. `measured`: joint angles of this cycle (nullptr if unknown; then
+  // lift-off uses the last target instead of FK). Returns nullopt only while no joints were ever seen.
+  std::optional<FootTargets> update(double t, const LegJoints* measured);
+
+  // Services. Return false with a reason when the request cannot be honoured now.
+  bool requestSitDown(std::string& reason);
+  bool requestStandUp(std::string& reason);
+  void setWalkingEnabled(bool enabled)
+  {
+    walking_enabled_ = enabled;
+  }
+  bool walkingEnabled() const
+  {
+    return walking_enabled_;
+  }
+
+  // Live tuning. Period, pattern (duty factor) and step height take effect at the next cycle
+  // boundary; the body height is ramped at body_height_rate; the gain applies at once.
+  void setPeriod(double period);
+  void setPattern(const GaitPattern& pattern);
+  void setDutyFactor(double beta);
+  void setStepHeight(double step_height);
+  void setBodyHeight(double body_height);
+  void setHeadingGain(double gain);
+  void setHeadingCorrection(bool enabled);
+
+  // State.
+  Mode mode() const
+  {
+    return mode_;
+  }
+  const PhaseGenerator& phaseGenerator() const
+  {
+    return phase_;
+  }
+  const PlanarTwist& command() const
+  {
+    return filter_.output();
+  }
+  bool commandTimedOut(double t) const
+  {
+    return filter_.timedOut(t);
+  }
+  std::size_t rejectedCommands() const
+  {
+    return filter_.rejected();
+  }
+  double yawRateDemand() const
+  {
+    return omega_d_;
+  }
+  const HeadingController& heading() const
+  {
+    return heading_;
+  }
+  bool imuFresh(double t) const
+  {
+    return heading_.imuFresh(t);
+  }
+  const GaitOdometry& odometry() const
+  {
+    return odom_;
+  }
+  const GaitParams& params() const
+  {
+    return params_;
+  }
+  double stepHeight() const
+  {
+    return step_height_;
+  }
+  double bodyHeight() const
+  {
+    return body_height_;
+  }
+  Eigen::Vector3d nominalFoot(std::size_t leg) const;  // at the current body height
+  Eigen::Vector3d sitFoot(std::size_t leg) const;
+  // Swing path of a leg in swing (for visualisation); nullopt in stance.
+  std::optional<SwingPlan> swingPlan(std::size_t leg) const;
+  const std::optional<FootTargets>& lastTargets() const
+  {
+    return targets_;
+  }
+
+private:
+  struct Leg
+  {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    bool in_stance = true;
+    Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+    double entry = 0.0;  // swing phase at which this swing began (> 0 after a gait change)
+    SwingPlan plan;
+  };
+
+  void startInterpolation(double t, Mode mode, const LegJoints* measured);
+  Eigen::Vector3d measuredFoot(std::size_t leg, const LegJoints* measured, const Eigen::Vector3d& fallback) const;
+  void walkStep(double t, double dt, const LegJoints* measured, bool stopping);
+  bool atNominal() const;
+
+  GaitParams params_;
+  ForwardKinematics fk_;
+  PhaseGenerator phase_;
+  CommandFilter filter_;
+  HeadingController heading_;
+  GaitOdometry odom_;
+  std::array<Leg, kLegs> legs_{};
+  std::array<Eigen::Vector3d, kLegs> interp_from_{};
+  Mode mode_ = Mode::kWaiting;
+  double t_prev_ = 0.0;
+  double t_mode_ = 0.0;
+  double omega_d_ = 0.0;
+  double step_height_;
+  std::optional<double> pending_step_height_;
+  double body_height_;  // current (ramped)
+  double body_height_target_;
+  bool walking_enabled_ = true;
+  bool sit_requested_ = false;
+  bool stand_requested_ = false;
+  std::optional<FootTargets> targets_;
+};
+}  // namespace quadruped_gait

@@ -1,0 +1,458 @@
+#include "quadruped_gait/gait_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace quadruped_gait
+{
+namespace
+{
+void requireFinite(double x, const char* name)
+{
+  if (!std::isfinite(x))
+  {
+    throw std::invalid_argument(std::string("gait parameter ") + name + " is not finite");
+  }
+}
+void requirePositive(double x, const char* name)
+{
+  requireFinite(x, name);
+  if (x <= 0.0)
+  {
+    throw std::invalid_argument(std::string("gait parameter ") + name + " must be > 0, got " + std::to_string(x));
+  }
+}
+void requireNonNegative(double x, const char* name)
+{
+  requireFinite(x, name);
+  if (x < 0.0)
+  {
+    throw std::invalid_argument(std::string("gait parameter ") + name + " must be >= 0, got " + std::to_string(x));
+  }
+}
+double cosineBlend(double s)
+{
+  s = std::clamp(s, 0.0, 1.0);
+  return 0.5 * (1.0 - std::cos(M_PI * s));
+}
+}  // namespace
+
+void validateParams(const GaitParams& p)
+{
+  validatePeriod(p.period);
+  validatePattern(p.pattern);
+  requireNonNegative(p.step_height, "step_height");
+  requireNonNegative(p.foot_radius, "foot_radius");
+  requirePositive(p.body_height, "body_height");
+  if (p.body_height <= p.foot_radius)
+  {
+    throw std::invalid_argument("gait parameter body_height must exceed foot_radius");
+  }
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    requireFinite(p.nominal_xy[i].x(), "nominal_xy.x");
+    requireFinite(p.nominal_xy[i].y(), "nominal_xy.y");
+  }
+  requireNonNegative(p.heading_gain, "heading_gain");
+  requirePositive(p.imu_timeout, "imu_timeout");
+  requirePositive(p.cmd_timeout, "cmd_timeout");
+  validateLimits(p.limits);
+  requireNonNegative(p.max_yaw_rate_demand, "max_yaw_rate_demand");
+  requirePositive(p.stand_up_duration, "stand_up_duration");
+  requirePositive(p.sit_down_duration, "sit_down_duration");
+  requirePositive(p.sit_body_height, "sit_body_height");
+  if (p.sit_body_height <= p.foot_radius)
+  {
+    throw std::invalid_argument("gait parameter sit_body_height must exceed foot_radius");
+  }
+  requirePositive(p.body_height_rate, "body_height_rate");
+  requirePositive(p.max_dt, "max_dt");
+}
+
+const char* modeName(Mode mode)
+{
+  switch (mode)
+  {
+    case Mode::kWaiting:
+      return "waiting";
+    case Mode::kStandingUp:
+      return "standing_up";
+    case Mode::kStanding:
+      return "standing";
+    case Mode::kWalking:
+      return "walking";
+    case Mode::kStopping:
+      return "stopping";
+    case Mode::kSitting:
+      return "sitting";
+    case Mode::kSat:
+      return "sat";
+  }
+  return "unknown";
+}
+
+GaitController::GaitController(const GaitParams& params, ForwardKinematics fk)
+  : params_((validateParams(params), params)),
+    fk_(std::move(fk)),
+    phase_(params.period, params.pattern),
+    filter_(params.limits, params.cmd_timeout),
+    heading_(params.heading_gain, params.imu_timeout, params.heading_correction),
+    step_height_(params.step_height),
+    body_height_(params.body_height),
+    body_height_target_(params.body_height)
+{
+}
+
+bool GaitController::setCommand(double t, double vx, double vy, double wz)
+{
+  return filter_.setCommand(t, vx, vy, wz);
+}
+
+bool GaitController::setImuOrientation(double t, double qw, double qx, double qy, double qz)
+{
+  const double n = std::sqrt(qw * qw + qx * qx + qy * qy + qz * qz);
+  if (!std::isfinite(n) || n < 0.5 || n > 1.5)  // not a rotation (e.g. an all-zero "unknown" quaternion)
+  {
+    return false;
+  }
+  return heading_.setYaw(t, yawFromQuaternion(qw / n, qx / n, qy / n, qz / n));
+}
+
+Eigen::Vector3d GaitController::nominalFoot(std::size_t leg) const
+{
+  const Eigen::Vector2d& xy = params_.nominal_xy.at(leg);
+  return {xy.x(), xy.y(), -(body_height_ - params_.foot_radius)};
+}
+
+Eigen::Vector3d GaitController::sitFoot(std::size_t leg) const
+{
+  const Eigen::Vector2d& xy = params_.nominal_xy.at(leg);
+  return {xy.x(), xy.y(), -(params_.sit_body_height - params_.foot_radius)};
+}
+
+void GaitController::setPeriod(double period)
+{
+  phase_.requestPeriod(period);
+  params_.period = period;
+}
+
+void GaitController::setPattern(const GaitPattern& pattern)
+{
+  phase_.requestPattern(pattern);
+  params_.pattern = pattern;
+}
+
+void GaitController::setDutyFactor(double beta)
+{
+  GaitPattern p = params_.pattern;
+  p.duty_factor = beta;
+  setPattern(p);
+}
+
+void GaitController::setStepHeight(double step_height)
+{
+  requireNonNegative(step_height, "step_height");
+  params_.step_height = step_height;
+  if (phase_.running())
+  {
+    pending_step_height_ = step_height;
+  }
+  else
+  {
+    step_height_ = step_height;
+  }
+}
+
+void GaitController::setBodyHeight(double body_height)
+{
+  requirePositive(body_height, "body_height");
+  if (body_height <= params_.foot_radius)
+  {
+    throw std::invalid_argument("gait parameter body_height must exceed foot_radius");
+  }
+  params_.body_height = body_height;
+  body_height_target_ = body_height;
+}
+
+void GaitController::setHeadingGain(double gain)
+{
+  heading_.setGain(gain);
+  params_.heading_gain = gain;
+}
+
+void GaitController::setHeadingCorrection(bool enabled)
+{
+  heading_.setEnabled(enabled);
+  params_.heading_correction = enabled;
+}
+
+bool GaitController::requestSitDown(std::string& reason)
+{
+  switch (mode_)
+  {
+    case Mode::kWaiting:
+      reason = "no joint states received yet";
+      return false;
+    case Mode::kSat:
+    case Mode::kSitting:
+      reason = "already sitting";
+      return true;
+    default:
+      sit_requested_ = true;
+      stand_requested_ = false;
+      reason = (mode_ == Mode::kWalking || mode_ == Mode::kStopping) ? "stopping, then sitting down" : "sitting down";
+      return true;
+  }
+}
+
+bool GaitController::requestStandUp(std::string& reason)
+{
+  switch (mode_)
+  {
+    case Mode::kWaiting:
+      reason = "no joint states received yet";
+      return false;
+    case Mode::kSat:
+    case Mode::kSitting:
+      stand_requested_ = true;
+      reason = "standing up";
+      return true;
+    default:
+      sit_requested_ = false;
+      reason = "already standing";
+      return true;
+  }
+}
+
+std::optional<SwingPlan> GaitController::swingPlan(std::size_t leg) const
+{
+  const Leg& l = legs_.at(leg);
+  if ((mode_ != Mode::kWalking && mode_ != Mode::kStopping) || l.in_stance)
+  {
+    return std::nullopt;
+  }
+  return l.plan;
+}
+
+Eigen::Vector3d GaitController::measuredFoot(std::size_t leg, const LegJoints* measured,
+                                             const Eigen::Vector3d& fallback) const
+{
+  if (measured == nullptr || !fk_)
+  {
+    return fallback;
+  }
+  try
+  {
+    const Eigen::Vector3d p = fk_(leg, (*measured)[leg]);
+    return p.allFinite() ? p : fallback;
+  }
+  catch (const std::invalid_argument&)
+  {
+    return fallback;  // NaN joint reading: keep the last target
+  }
+}
+
+void GaitController::startInterpolation(double t, Mode mode, const LegJoints* measured)
+{
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    const Eigen::Vector3d fallback = targets_ ? targets_->position[i] : nominalFoot(i);
+    interp_from_[i] = measuredFoot(i, measured, fallback);
+  }
+  mode_ = mode;
+  t_mode_ = t;
+  phase_.stop();
+  for (Leg& l : legs_)
+  {
+    l.in_stance = true;
+  }
+}
+
+bool GaitController::atNominal() const
+{
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    if (!legs_[i].in_stance || (legs_[i].p - nominalFoot(i)).norm() > 1e-6)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+void GaitController::walkStep(double t, double dt, const LegJoints* measured, bool stopping)
+{
+  if (phase_.update(t) && pending_step_height_)
+  {
+    step_height_ = *pending_step_height_;
+    pending_step_height_.reset();
+  }
+  const PlanarTwist& cmd = filter_.output();
+  const double omega = stopping ? cmd.w : heading_.update(t, dt, cmd.w);
+  omega_d_ = std::clamp(omega, -params_.max_yaw_rate_demand, params_.max_yaw_rate_demand);
+  const Eigen::Vector2d& v = cmd.v;
+  const double w = omega_d_;
+  const double half_stance = 0.5 * phase_.stanceDuration();
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    Leg& leg = legs_[i];
+    const Eigen::Vector3d nominal = nominalFoot(i);
+    if (phase_.inStance(i))
+    {
+      if (!leg.in_stance)
+      {
+        // Touchdown: start from the planned touchdown point, moved by the part of this cycle
+        // already spent in stance.
+        leg.in_stance = true;
+        leg.p = stanceStep(touchdownPoint(nominal, v, w, half_stance), v, w, phase_.legPhase(i) * phase_.period());
+      }
+      else
+      {
+        leg.p = stanceStep(leg.p, v, w, dt);  // eq. (9)
+      }
+      leg.p.z() = nominal.z();
+      continue;
+    }
+    const double s = phase_.swingPhase(i);
+    if (leg.in_stance)
+    {
+      // Lift-off: p0 from FK of the measured joints (paper section 3.2).
+      leg.in_stance = false;
+      leg.p0 = measuredFoot(i, measured, leg.p);
+      leg.entry = s;  // > 0 only right after a change of gait put the leg mid-swing
+    }
+    const double remaining = 1.0 - leg.entry;
+    SwingPlan& plan = leg.plan;
+    plan.p0 = leg.p0;
+    plan.pd = touchdownPoint(nominal, v, w, half_stance);  // eq. (3), follows the current command
+    plan.v = v;
+    plan.w = w;
+    plan.duration = phase_.swingDuration() * remaining;
+    plan.ground_z = nominal.z();
+    plan.step_height = step_height_;
+    leg.p = swingPosition(plan, remaining > 1e-9 ? (s - leg.entry) / remaining : 1.0);
+  }
+}
+
+std::optional<FootTargets> GaitController::update(double t, const LegJoints* measured)
+{
+  if (!std::isfinite(t))
+  {
+    throw std::invalid_argument("gait update: time is not finite");
+  }
+  if (mode_ == Mode::kWaiting)
+  {
+    if (measured == nullptr)
+    {
+      return std::nullopt;
+    }
+    t_prev_ = t;
+    startInterpolation(t, Mode::kStandingUp, measured);
+  }
+  double dt = t - t_prev_;
+  if (!(dt > 0.0))
+  {
+    dt = 0.0;
+  }
+  dt = std::min(dt, params_.max_dt);
+  t_prev_ = t;
+  body_height_ +=
+      std::clamp(body_height_target_ - body_height_, -params_.body_height_rate * dt, params_.body_height_rate * dt);
+
+  if (stand_requested_ && (mode_ == Mode::kSat || mode_ == Mode::kSitting))
+  {
+    stand_requested_ = false;
+    startInterpolation(t, Mode::kStandingUp, measured);
+  }
+  const bool may_walk = walking_enabled_ && !sit_requested_;
+  const bool wants_motion = may_walk && !filter_.target(t).isZero();
+  const bool legged = mode_ == Mode::kStanding || mode_ == Mode::kWalking || mode_ == Mode::kStopping;
+  filter_.update(t, may_walk && legged);
+
+  switch (mode_)
+  {
+    case Mode::kWaiting:
+      break;
+    case Mode::kStandingUp:
+    case Mode::kSitting:
+    {
+      const bool up = mode_ == Mode::kStandingUp;
+      const double s = (t - t_mode_) / (up ? params_.stand_up_duration : params_.sit_down_duration);
+      const double b = cosineBlend(s);
+      for (std::size_t i = 0; i < kLegs; ++i)
+      {
+        const Eigen::Vector3d goal = up ? nominalFoot(i) : sitFoot(i);
+        legs_[i].p = interp_from_[i] + (goal - interp_from_[i]) * b;
+        legs_[i].in_stance = true;
+      }
+      if (s >= 1.0)
+      {
+        mode_ = up ? Mode::kStanding : Mode::kSat;
+      }
+      break;
+    }
+    case Mode::kStanding:
+      for (std::size_t i = 0; i < kLegs; ++i)
+      {
+        legs_[i].p = nominalFoot(i);
+        legs_[i].in_stance = true;
+      }
+      if (sit_requested_)
+      {
+        sit_requested_ = false;
+        startInterpolation(t, Mode::kSitting, nullptr);
+      }
+      else if (wants_motion)
+      {
+        mode_ = Mode::kWalking;
+        phase_.start(t);
+        heading_.reset();
+        walkStep(t, dt, measured, false);
+      }
+      break;
+    case Mode::kWalking:
+    case Mode::kStopping:
+    {
+      if (wants_motion && mode_ == Mode::kStopping)
+      {
+        heading_.reset();  // theta_ref did not follow while stopping
+      }
+      mode_ = wants_motion ? Mode::kWalking : Mode::kStopping;
+      walkStep(t, dt, measured, mode_ == Mode::kStopping);
+      if (mode_ == Mode::kStopping && filter_.output().isZero() && atNominal())
+      {
+        mode_ = Mode::kStanding;
+        phase_.stop();
+        omega_d_ = 0.0;
+      }
+      break;
+    }
+    case Mode::kSat:
+      for (std::size_t i = 0; i < kLegs; ++i)
+      {
+        legs_[i].p = sitFoot(i);
+        legs_[i].in_stance = true;
+      }
+      break;
+  }
+
+  const bool moving = mode_ == Mode::kWalking || mode_ == Mode::kStopping;
+  if (!moving)
+  {
+    omega_d_ = 0.0;
+  }
+  odom_.update(dt, moving ? filter_.output().v : Eigen::Vector2d::Zero(), omega_d_, heading_.yaw(t));
+
+  FootTargets out;
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    out.position[i] = legs_[i].p;
+    out.in_stance[i] = legs_[i].in_stance;
+    out.phase[i] = phase_.legPhase(i);
+  }
+  targets_ = out;
+  return targets_;
+}
+}  // namespace quadruped_gait
