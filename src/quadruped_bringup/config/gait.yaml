@@ -1,0 +1,56 @@
+# gait_node parameters (private namespace of the node). Paper Table 1 values are marked [Table 1].
+# Loaded by quadruped_gait/launch/gait.launch (and so by sim.launch / robot.launch).
+
+# --- gait pattern (eqs. 1-2) ------------------------------------------------------------------
+gait: trot                 # active preset of `gaits` below
+period: 0.5                # T [s], gait period [Table 1]; live-tunable (dynamic_reconfigure)
+# Presets: phase offset phi_i,offset in [0, 1) per leg (eq. 2) and duty factor beta (stance fraction
+# of the cycle, a leg is in stance while phi_i < beta). A change takes effect at a cycle boundary.
+gaits:
+  trot:                    # diagonal pairs alternate [Table 1]
+    offsets: {fr: 0.0, fl: 0.5, br: 0.5, bl: 0.0}
+    duty_factor: 0.6       # beta [Table 1]
+  walk:                    # crawl, one leg at a time (three feet down), lateral sequence bl, fl, br, fr
+    offsets: {fr: 0.0, fl: 0.5, br: 0.25, bl: 0.75}
+    duty_factor: 0.75
+  pace:                    # lateral pairs alternate
+    offsets: {fr: 0.0, fl: 0.5, br: 0.0, bl: 0.5}
+    duty_factor: 0.6
+
+# --- foot trajectories (eqs. 3-9) ---------------------------------------------------------------
+body_height: 0.15          # h [m], base_link above the ground [Table 1]; stance foot-sphere centre at
+                           # z = -(h - r), r = the URDF foot sphere radius; live-tunable (ramped)
+step_height: 0.03          # Delta h [m], swing apex above the stance height [Table 1]; live-tunable
+control_period: 0.0033     # Delta t [s], control period of the joint source [Table 1] (used for the
+                           # rate check in diagnostics; the gait integrates the real stamp differences)
+max_dt: 0.05               # [s] a longer gap between two /joint_states is integrated as this much
+body_height_rate: 0.05     # [m/s] maximum rate of body height changes
+# nominal_stance/<joint>: joint angles [rad] of the nominal stance; gait.launch loads them from
+# quadruped_description/config/nominal_stance.yaml and the nominal foot x/y come from their FK.
+
+# --- heading correction (eqs. 10-11) ----------------------------------------------------------
+heading_correction: true   # close the yaw loop with /imu/data (false: open loop)
+heading_gain: 2.0          # K_theta [1/s], omega_d = omega_cmd + K_theta wrap(theta_ref - theta) [Table 1]
+imu_timeout: 0.2           # [s] /imu/data older than this: walk open loop (diagnostics say so)
+
+# --- command conditioning -----------------------------------------------------------------------
+cmd_timeout: 0.5           # [s] no /cmd_vel for this long: stop and return the feet to the nominal stance
+limits:
+  max_forward: 0.3         # [m/s] vx <= this
+  max_backward: 0.2        # [m/s] vx >= -this
+  max_lateral: 0.1         # [m/s] |vy| <= this
+  max_yaw_rate: 1.0        # [rad/s] |wz| <= this (command)
+  max_yaw_rate_demand: 1.5 # [rad/s] |omega_d| <= this after heading correction
+  max_linear_acc: 0.5      # [m/s^2] per axis
+  max_angular_acc: 2.0     # [rad/s^2]
+
+# --- stand up / sit down ------------------------------------------------------------------------
+stand_up_duration: 1.5     # [s] from the measured pose to the nominal stance (on start and on ~stand_up)
+sit_down_duration: 1.5     # [s] from the nominal stance to the sit pose
+sit_body_height: 0.07      # [m] body height when sat (the body box bottom is 0.05 m below base_link)
+
+# --- outputs --------------------------------------------------------------------------------------
+odom_frame: odom
+base_frame: base_link
+publish_tf: true           # broadcast odom -> base_link
+marker_rate: 10.0          # [Hz] rviz markers on /gait/markers (0: off)

@@ -1,0 +1,98 @@
+// ROS wrapper of GaitController, used by both gait_node and the GaitNodelet: parameters (read once,
+// validated), /joint_states -> /gait/foot_targets + /gait/state + /odom (+ tf), /cmd_vel, /imu/data,
+// services, dynamic_reconfigure, markers and diagnostics.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/update_functions.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <boost/thread/recursive_mutex.hpp>
+
+#include <array>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "quadruped_gait/GaitConfig.h"
+#include "quadruped_gait/gait_controller.h"
+#include "quadruped_ik/leg_kinematics.h"
+
+namespace quadruped_gait
+{
+// Reads every gait parameter from the private handle `pnh` (see quadruped_bringup/config/gait.yaml)
+// and the nominal stance x/y from FK of ~nominal_stance. Throws std::runtime_error naming the
+// missing/bad parameter.
+// Radius of the foot collision spheres <leg>_foot in the URDF [m]; throws std::runtime_error if a
+// foot has no sphere or the four differ.
+double footRadiusFromUrdf(const std::string& urdf_xml);
+
+GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinematics& kinematics, double foot_radius,
+                      std::map<std::string, GaitPattern>& presets);
+
+class GaitRos
+{
+public:
+  GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+private:
+  void jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg);
+  void cmdVelCallback(const geometry_msgs::Twist::ConstPtr& msg);
+  void imuCallback(const sensor_msgs::Imu::ConstPtr& msg);
+  bool sitDown(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool standUp(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool enableWalking(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
+  void reconfigure(GaitConfig& config, uint32_t level);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  bool extractJoints(const sensor_msgs::JointState& msg, LegJoints& joints);
+  void publish(const ros::Time& stamp, const FootTargets& targets);
+  void publishMarkers(const ros::Time& stamp, const FootTargets& targets);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  std::mutex mutex_;  // the nodelet manager may run callbacks on several threads
+  std::unique_ptr<quadruped_ik::LegKinematics> kinematics_;
+  std::unique_ptr<GaitController> gait_;
+  std::map<std::string, GaitPattern> presets_;
+  std::string odom_frame_;
+  std::string base_frame_;
+  bool publish_tf_ = true;
+  double marker_period_ = 0.1;
+  ros::Time last_marker_;
+  double last_t_ = 0.0;
+
+  // Joint lookup for the layout of the last /joint_states (re-built when the names change).
+  std::array<std::array<std::string, quadruped_ik::kJointsPerLeg>, kLegs> joint_names_;
+  std::vector<std::string> last_names_;
+  std::array<std::array<int, quadruped_ik::kJointsPerLeg>, kLegs> joint_index_{};
+  std::size_t incomplete_joint_states_ = 0;
+  std::size_t rejected_imu_ = 0;
+
+  ros::Subscriber joint_sub_;
+  ros::Subscriber cmd_sub_;
+  ros::Subscriber imu_sub_;
+  ros::Publisher targets_pub_;
+  ros::Publisher state_pub_;
+  ros::Publisher odom_pub_;
+  ros::Publisher marker_pub_;
+  ros::ServiceServer sit_srv_;
+  ros::ServiceServer stand_srv_;
+  ros::ServiceServer enable_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+  std::unique_ptr<dynamic_reconfigure::Server<GaitConfig>> reconfigure_;
+  boost::recursive_mutex reconfigure_mutex_;
+  diagnostic_updater::Updater diagnostics_;
+  double expected_rate_ = 0.0;
+  double min_rate_ = 0.0;
+  double max_rate_ = 0.0;
+  std::unique_ptr<diagnostic_updater::FrequencyStatus> rate_;
+};
+}  // namespace quadruped_gait

@@ -1,0 +1,517 @@
+#include "quadruped_gait/gait_ros.h"
+
+#include <nav_msgs/Odometry.h>
+#include <quadruped_msgs/FootTargets.h>
+#include <quadruped_msgs/GaitState.h>
+#include <urdf/model.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace quadruped_gait
+{
+namespace
+{
+template <typename T>
+T required(const ros::NodeHandle& pnh, const std::string& name)
+{
+  T value;
+  if (!pnh.getParam(name, value))
+  {
+    throw std::runtime_error("parameter " + pnh.resolveName(name) +
+                             " is missing (load quadruped_bringup/config/gait.yaml into the node's namespace)");
+  }
+  return value;
+}
+
+double xmlDouble(XmlRpc::XmlRpcValue& v, const std::string& what)
+{
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+  {
+    return static_cast<double>(v);
+  }
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
+  {
+    return static_cast<int>(v);
+  }
+  throw std::runtime_error(what + " must be a number");
+}
+
+// Radius of the foot collision sphere of leg `leg` in the URDF [m].
+double footRadius(const urdf::Model& model, const std::string& link_name)
+{
+  const urdf::LinkConstSharedPtr link = model.getLink(link_name);
+  if (!link || !link->collision || !link->collision->geometry ||
+      link->collision->geometry->type != urdf::Geometry::SPHERE)
+  {
+    throw std::runtime_error("robot_description: link " + link_name + " needs a sphere collision (the foot)");
+  }
+  return std::static_pointer_cast<const urdf::Sphere>(link->collision->geometry)->radius;
+}
+}  // namespace
+
+double footRadiusFromUrdf(const std::string& urdf_xml)
+{
+  urdf::Model model;
+  if (!model.initString(urdf_xml))
+  {
+    throw std::runtime_error("robot_description does not parse as URDF");
+  }
+  const double radius = footRadius(model, std::string(quadruped_ik::kLegNames[0]) + "_foot");
+  for (std::size_t i = 1; i < kLegs; ++i)
+  {
+    if (std::abs(footRadius(model, std::string(quadruped_ik::kLegNames[i]) + "_foot") - radius) > 1e-9)
+    {
+      throw std::runtime_error("robot_description: the four foot spheres must have the same radius");
+    }
+  }
+  return radius;
+}
+
+GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinematics& kinematics, double foot_radius,
+                      std::map<std::string, GaitPattern>& presets)
+{
+  GaitParams p;
+  // Gait presets: ~gaits/<name>/{offsets/{fr,fl,br,bl}, duty_factor}; ~gait selects one.
+  XmlRpc::XmlRpcValue gaits;
+  if (!pnh.getParam("gaits", gaits) || gaits.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+  {
+    throw std::runtime_error("parameter " + pnh.resolveName("gaits") + " (gait presets) is missing or not a map");
+  }
+  for (auto& entry : gaits)
+  {
+    GaitPattern pattern;
+    pattern.name = entry.first;
+    const std::string where = pnh.resolveName("gaits/" + entry.first);
+    XmlRpc::XmlRpcValue& g = entry.second;
+    if (g.getType() != XmlRpc::XmlRpcValue::TypeStruct || !g.hasMember("offsets") || !g.hasMember("duty_factor"))
+    {
+      throw std::runtime_error(where + " needs offsets and duty_factor");
+    }
+    pattern.duty_factor = xmlDouble(g["duty_factor"], where + "/duty_factor");
+    for (std::size_t i = 0; i < kLegs; ++i)
+    {
+      const std::string leg = quadruped_ik::kLegNames[i];
+      if (!g["offsets"].hasMember(leg))
+      {
+        throw std::runtime_error(where + "/offsets/" + leg + " is missing");
+      }
+      pattern.offsets[i] = xmlDouble(g["offsets"][leg], where + "/offsets/" + leg);
+    }
+    try
+    {
+      validatePattern(pattern);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::runtime_error(where + ": " + e.what());
+    }
+    presets[pattern.name] = pattern;
+  }
+  const std::string gait = required<std::string>(pnh, "gait");
+  if (presets.count(gait) == 0)
+  {
+    throw std::runtime_error("parameter " + pnh.resolveName("gait") + " = '" + gait + "' is not one of ~gaits");
+  }
+  p.pattern = presets[gait];
+
+  p.period = required<double>(pnh, "period");
+  p.step_height = required<double>(pnh, "step_height");
+  p.body_height = required<double>(pnh, "body_height");
+  p.foot_radius = foot_radius;
+  p.heading_gain = required<double>(pnh, "heading_gain");
+  p.heading_correction = required<bool>(pnh, "heading_correction");
+  p.imu_timeout = required<double>(pnh, "imu_timeout");
+  p.cmd_timeout = required<double>(pnh, "cmd_timeout");
+  p.limits.max_forward = required<double>(pnh, "limits/max_forward");
+  p.limits.max_backward = required<double>(pnh, "limits/max_backward");
+  p.limits.max_lateral = required<double>(pnh, "limits/max_lateral");
+  p.limits.max_yaw_rate = required<double>(pnh, "limits/max_yaw_rate");
+  p.limits.max_linear_acc = required<double>(pnh, "limits/max_linear_acc");
+  p.limits.max_angular_acc = required<double>(pnh, "limits/max_angular_acc");
+  p.max_yaw_rate_demand = required<double>(pnh, "limits/max_yaw_rate_demand");
+  p.stand_up_duration = required<double>(pnh, "stand_up_duration");
+  p.sit_down_duration = required<double>(pnh, "sit_down_duration");
+  p.sit_body_height = required<double>(pnh, "sit_body_height");
+  p.body_height_rate = required<double>(pnh, "body_height_rate");
+  p.max_dt = required<double>(pnh, "max_dt");
+
+  // Nominal stance x, y: FK of the nominal joint angles (quadruped_description/config/nominal_stance.yaml).
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    Eigen::Vector3d q;
+    for (std::size_t j = 0; j < quadruped_ik::kJointsPerLeg; ++j)
+    {
+      q[static_cast<int>(j)] = required<double>(pnh, "nominal_stance/" + kinematics.jointNames(i)[j]);
+    }
+    p.nominal_xy[i] = kinematics.forward(i, q).head<2>();
+  }
+  try
+  {
+    validateParams(p);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::runtime_error(std::string("bad gait parameters: ") + e.what());
+  }
+  return p;
+}
+
+GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), diagnostics_(nh, pnh)
+{
+  std::string urdf_xml;
+  if (!nh_.getParam("robot_description", urdf_xml))
+  {
+    throw std::runtime_error("parameter " + nh_.resolveName("robot_description") + " (URDF) is missing");
+  }
+  const double radius = footRadiusFromUrdf(urdf_xml);
+  kinematics_ = std::make_unique<quadruped_ik::LegKinematics>(urdf_xml);
+  const GaitParams params = loadParams(pnh_, *kinematics_, radius, presets_);
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    joint_names_[i] = kinematics_->jointNames(i);
+  }
+  const quadruped_ik::LegKinematics* kin = kinematics_.get();
+  gait_ = std::make_unique<GaitController>(params, [kin](std::size_t leg, const Eigen::Vector3d& q) {
+    return kin->forward(leg, q);
+  });
+
+  pnh_.param<std::string>("odom_frame", odom_frame_, "odom");
+  pnh_.param<std::string>("base_frame", base_frame_, "base_link");
+  pnh_.param("publish_tf", publish_tf_, true);
+  double marker_rate = 10.0;
+  pnh_.param("marker_rate", marker_rate, 10.0);  // [Hz] rviz markers are throttled to this
+  marker_period_ = marker_rate > 0.0 ? 1.0 / marker_rate : 0.0;
+  const double control_period = required<double>(pnh_, "control_period");  // Table 1 Delta t
+  if (!(control_period > 0.0))
+  {
+    throw std::runtime_error("parameter ~control_period must be > 0");
+  }
+  expected_rate_ = 1.0 / control_period;
+  min_rate_ = 0.8 * expected_rate_;
+  max_rate_ = 1.2 * expected_rate_;
+
+  targets_pub_ = nh_.advertise<quadruped_msgs::FootTargets>("gait/foot_targets", 10);
+  state_pub_ = nh_.advertise<quadruped_msgs::GaitState>("gait/state", 10);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("gait/markers", 1);
+  sit_srv_ = nh_.advertiseService("gait/sit_down", &GaitRos::sitDown, this);
+  stand_srv_ = nh_.advertiseService("gait/stand_up", &GaitRos::standUp, this);
+  enable_srv_ = nh_.advertiseService("gait/enable_walking", &GaitRos::enableWalking, this);
+
+  // Seed dynamic_reconfigure with the YAML values so that its own defaults never apply.
+  pnh_.setParam("duty_factor", params.pattern.duty_factor);
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<GaitConfig>>(reconfigure_mutex_, pnh_);
+  GaitConfig config;
+  config.period = params.period;
+  config.duty_factor = params.pattern.duty_factor;
+  config.step_height = params.step_height;
+  config.body_height = params.body_height;
+  config.heading_gain = params.heading_gain;
+  reconfigure_->updateConfig(config);
+  reconfigure_->setCallback([this](GaitConfig& c, uint32_t level) {
+    reconfigure(c, level);
+  });
+
+  diagnostics_.setHardwareID("gait");
+  rate_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
+      diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10), "joint_states answered");
+  diagnostics_.add("gait", this, &GaitRos::diagnose);
+  diagnostics_.add(*rate_);
+
+  joint_sub_ =
+      nh_.subscribe("joint_states", 10, &GaitRos::jointStatesCallback, this, ros::TransportHints().tcpNoDelay());
+  cmd_sub_ = nh_.subscribe("cmd_vel", 10, &GaitRos::cmdVelCallback, this);
+  imu_sub_ = nh_.subscribe("imu/data", 10, &GaitRos::imuCallback, this, ros::TransportHints().tcpNoDelay());
+  ROS_INFO("gait: gait '%s', T %.3f s, beta %.2f, h %.3f m, step %.3f m, K_theta %.2f, heading correction %s",
+           params.pattern.name.c_str(), params.period, params.pattern.duty_factor, params.body_height,
+           params.step_height, params.heading_gain, params.heading_correction ? "on" : "off");
+}
+
+void GaitRos::reconfigure(GaitConfig& c, uint32_t /*level*/)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  try
+  {
+    gait_->setPeriod(c.period);
+    gait_->setDutyFactor(c.duty_factor);
+    gait_->setStepHeight(c.step_height);
+    gait_->setBodyHeight(c.body_height);
+    gait_->setHeadingGain(c.heading_gain);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    ROS_ERROR("gait: reconfigure rejected: %s", e.what());
+  }
+}
+
+bool GaitRos::extractJoints(const sensor_msgs::JointState& msg, LegJoints& joints)
+{
+  if (msg.name != last_names_)
+  {
+    last_names_ = msg.name;
+    for (std::size_t i = 0; i < kLegs; ++i)
+    {
+      for (std::size_t j = 0; j < quadruped_ik::kJointsPerLeg; ++j)
+      {
+        joint_index_[i][j] = -1;
+        for (std::size_t k = 0; k < msg.name.size(); ++k)
+        {
+          if (msg.name[k] == joint_names_[i][j])
+          {
+            joint_index_[i][j] = static_cast<int>(k);
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    for (std::size_t j = 0; j < quadruped_ik::kJointsPerLeg; ++j)
+    {
+      const int k = joint_index_[i][j];
+      if (k < 0 || static_cast<std::size_t>(k) >= msg.position.size())
+      {
+        return false;
+      }
+      joints[i][static_cast<int>(j)] = msg.position[static_cast<std::size_t>(k)];
+    }
+  }
+  return true;
+}
+
+void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
+{
+  const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+  std::optional<FootTargets> targets;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    LegJoints joints;
+    const bool complete = extractJoints(*msg, joints);
+    if (!complete)
+    {
+      ++incomplete_joint_states_;
+      ROS_WARN_THROTTLE(5.0, "gait: /joint_states lacks some of the 12 leg joints; lift-off uses the last targets");
+    }
+    last_t_ = stamp.toSec();
+    targets = gait_->update(last_t_, complete ? &joints : nullptr);
+    if (!targets)
+    {
+      return;
+    }
+    publish(stamp, *targets);
+  }
+  rate_->tick();
+  diagnostics_.update();
+}
+
+void GaitRos::publish(const ros::Time& stamp, const FootTargets& targets)
+{
+  quadruped_msgs::FootTargets out;
+  out.header.stamp = stamp;
+  out.header.frame_id = base_frame_;
+  quadruped_msgs::GaitState state;
+  state.header.stamp = stamp;
+  state.gait = gait_->phaseGenerator().pattern().name;
+  state.mode = modeName(gait_->mode());
+  state.period = gait_->phaseGenerator().period();
+  state.duty_factor = gait_->phaseGenerator().pattern().duty_factor;
+  state.phase = gait_->phaseGenerator().phase();
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    geometry_msgs::Point p;
+    p.x = targets.position[i].x();
+    p.y = targets.position[i].y();
+    p.z = targets.position[i].z();
+    out.name.emplace_back(quadruped_ik::kLegNames[i]);
+    out.position.push_back(p);
+    out.in_stance.push_back(targets.in_stance[i]);
+    out.phase.push_back(targets.phase[i]);
+    state.leg_name.emplace_back(quadruped_ik::kLegNames[i]);
+    state.in_stance.push_back(targets.in_stance[i]);
+    state.leg_phase.push_back(targets.phase[i]);
+  }
+  const PlanarTwist& cmd = gait_->command();
+  state.cmd_vel.linear.x = cmd.v.x();
+  state.cmd_vel.linear.y = cmd.v.y();
+  state.cmd_vel.angular.z = cmd.w;
+  state.yaw_rate_demand = gait_->yawRateDemand();
+  state.heading_ref = gait_->heading().thetaRef();
+  state.heading = gait_->heading().theta();
+  state.heading_correction_active = gait_->heading().active();
+  targets_pub_.publish(out);
+  state_pub_.publish(state);
+
+  const GaitOdometry& o = gait_->odometry();
+  nav_msgs::Odometry odom;
+  odom.header.stamp = stamp;
+  odom.header.frame_id = odom_frame_;
+  odom.child_frame_id = base_frame_;
+  odom.pose.pose.position.x = o.position().x();
+  odom.pose.pose.position.y = o.position().y();
+  odom.pose.pose.orientation.z = std::sin(o.yaw() / 2.0);
+  odom.pose.pose.orientation.w = std::cos(o.yaw() / 2.0);
+  // Dead reckoning from commands: uncertainty grows, z/roll/pitch are not estimated.
+  odom.pose.covariance[0] = odom.pose.covariance[7] = 0.01;
+  odom.pose.covariance[14] = odom.pose.covariance[21] = odom.pose.covariance[28] = 1e6;
+  odom.pose.covariance[35] = gait_->imuFresh(last_t_) ? 0.01 : 0.1;
+  odom.twist.twist.linear.x = o.velocity().x();
+  odom.twist.twist.linear.y = o.velocity().y();
+  odom.twist.twist.angular.z = o.yawRate();
+  odom.twist.covariance[0] = odom.twist.covariance[7] = 0.0025;
+  odom.twist.covariance[14] = odom.twist.covariance[21] = odom.twist.covariance[28] = 1e6;
+  odom.twist.covariance[35] = 0.01;
+  odom_pub_.publish(odom);
+  if (publish_tf_)
+  {
+    geometry_msgs::TransformStamped tf;
+    tf.header = odom.header;
+    tf.child_frame_id = base_frame_;
+    tf.transform.translation.x = o.position().x();
+    tf.transform.translation.y = o.position().y();
+    tf.transform.rotation = odom.pose.pose.orientation;
+    tf_.sendTransform(tf);
+  }
+  if (marker_period_ > 0.0 && marker_pub_.getNumSubscribers() > 0 &&
+      (stamp < last_marker_ || (stamp - last_marker_).toSec() >= marker_period_))
+  {
+    last_marker_ = stamp;
+    publishMarkers(stamp, targets);
+  }
+}
+
+void GaitRos::publishMarkers(const ros::Time& stamp, const FootTargets& targets)
+{
+  visualization_msgs::MarkerArray array;
+  visualization_msgs::Marker feet;
+  feet.header.stamp = stamp;
+  feet.header.frame_id = base_frame_;
+  feet.ns = "foot_targets";
+  feet.id = 0;
+  feet.type = visualization_msgs::Marker::SPHERE_LIST;
+  feet.pose.orientation.w = 1.0;
+  feet.scale.x = feet.scale.y = feet.scale.z = 2.0 * gait_->params().foot_radius + 0.005;
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    geometry_msgs::Point p;
+    p.x = targets.position[i].x();
+    p.y = targets.position[i].y();
+    p.z = targets.position[i].z();
+    std_msgs::ColorRGBA c;
+    c.a = 1.0;
+    c.g = targets.in_stance[i] ? 0.8f : 0.2f;
+    c.r = targets.in_stance[i] ? 0.1f : 0.9f;
+    feet.points.push_back(p);
+    feet.colors.push_back(c);
+  }
+  array.markers.push_back(feet);
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    visualization_msgs::Marker path;
+    path.header = feet.header;
+    path.ns = "swing_paths";
+    path.id = static_cast<int>(i);
+    path.pose.orientation.w = 1.0;
+    const std::optional<SwingPlan> plan = gait_->swingPlan(i);
+    if (!plan)
+    {
+      path.action = visualization_msgs::Marker::DELETE;
+      array.markers.push_back(path);
+      continue;
+    }
+    path.type = visualization_msgs::Marker::LINE_STRIP;
+    path.scale.x = 0.003;
+    path.color.a = 0.8f;
+    path.color.b = 1.0f;
+    path.lifetime = ros::Duration(1.0);
+    for (int k = 0; k <= 20; ++k)
+    {
+      const Eigen::Vector3d q = swingPosition(*plan, k / 20.0);
+      geometry_msgs::Point p;
+      p.x = q.x();
+      p.y = q.y();
+      p.z = q.z();
+      path.points.push_back(p);
+    }
+    array.markers.push_back(path);
+  }
+  marker_pub_.publish(array);
+}
+
+void GaitRos::cmdVelCallback(const geometry_msgs::Twist::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!gait_->setCommand(ros::Time::now().toSec(), msg->linear.x, msg->linear.y, msg->angular.z))
+  {
+    ROS_WARN_THROTTLE(1.0, "gait: rejected a non-finite /cmd_vel (holding the last valid command, which times out)");
+  }
+}
+
+void GaitRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
+{
+  const double t = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
+  std::lock_guard<std::mutex> lock(mutex_);
+  // REP-145: orientation_covariance[0] = -1 means "no orientation".
+  const auto& q = msg->orientation;
+  if (msg->orientation_covariance[0] < 0.0 || !gait_->setImuOrientation(t, q.w, q.x, q.y, q.z))
+  {
+    ++rejected_imu_;
+    ROS_WARN_THROTTLE(5.0, "gait: /imu/data without a valid orientation ignored");
+  }
+}
+
+bool GaitRos::sitDown(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigger::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  res.success = gait_->requestSitDown(res.message);
+  return true;
+}
+
+bool GaitRos::standUp(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigger::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  res.success = gait_->requestStandUp(res.message);
+  return true;
+}
+
+bool GaitRos::enableWalking(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  gait_->setWalkingEnabled(req.data);
+  res.success = true;
+  res.message = req.data ? "walking enabled" : "walking disabled: stopping and standing";
+  return true;
+}
+
+void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Mode mode = gait_->mode();
+  const bool walking = mode == Mode::kWalking || mode == Mode::kStopping;
+  stat.add("mode", modeName(mode));
+  stat.add("gait", gait_->phaseGenerator().pattern().name);
+  stat.add("period [s]", gait_->phaseGenerator().period());
+  stat.add("duty factor", gait_->phaseGenerator().pattern().duty_factor);
+  stat.add("walking enabled", gait_->walkingEnabled());
+  stat.add("cmd_vel timed out", gait_->commandTimedOut(last_t_));
+  stat.add("rejected cmd_vel", gait_->rejectedCommands());
+  stat.add("rejected imu", rejected_imu_);
+  stat.add("incomplete joint_states", incomplete_joint_states_);
+  stat.add("heading correction active", gait_->heading().active());
+  stat.add("heading [rad]", gait_->heading().theta());
+  stat.add("heading ref [rad]", gait_->heading().thetaRef());
+  if (mode == Mode::kWaiting)
+  {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for /joint_states");
+  }
+  else if (gait_->params().heading_correction && walking && !gait_->imuFresh(last_t_))
+  {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "walking open loop: /imu/data stale or missing");
+  }
+  else
+  {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, modeName(mode));
+  }
+}
+}  // namespace quadruped_gait
