@@ -1,7 +1,7 @@
 <launch>
   <!-- gait_node with its parameters (quadruped_bringup/config/gait.yaml) and the nominal stance.
        Needs robot_description. nodelet:=true loads it into the nodelet manager `manager` instead. -->
-  <arg name="nodelet" default="false" doc="load as nodelet into $(arg manager)"/>
+  <arg name="nodelet" default="false" doc="load as a nodelet into the manager named by the manager arg"/>
   <arg name="manager" default="quadruped_manager" doc="nodelet manager name"/>
   <arg name="gait" default="trot" doc="gait preset of gait.yaml: trot, walk, pace"/>
   <!-- config: the gait parameter file, normally quadruped_bringup/config/gait.yaml (sim.launch passes it;
