@@ -2,7 +2,7 @@
 <package format="3">
   <name>quadruped_msgs</name>
   <version>0.1.0</version>
-  <description>Messages of the quadruped stack that no standard type covers: FootTargets and GaitState.</description>
+  <description>Messages of the quadruped stack that no standard type covers: FootTargets and GaitState, and the simulator's ApplyWrench service.</description>
   <maintainer email="dev@quadruped-assist.invalid">Quadruped assist developers</maintainer>
   <license>BSD-3-Clause</license>
 

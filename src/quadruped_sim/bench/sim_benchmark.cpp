@@ -1,0 +1,131 @@
+// Benchmark (not a test): cost of one simulator control step (3 physics substeps + servo, sensor,
+// human and fall models) against bare ODE substeps (collision + quickstep only) of the same model,
+// standing on flat ground and on bumps. Prints median and p99 and the real-time factor on one core.
+// Usage: sim_benchmark [urdf] [stance.yaml] [seconds of simulated time per case, default 20]
+#include "quadruped_sim/simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using quadruped_sim::RobotModel;
+using quadruped_sim::SimConfig;
+using quadruped_sim::Simulator;
+using quadruped_sim::Terrain;
+using quadruped_sim::TerrainConfig;
+
+namespace
+{
+std::string readFile(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw std::runtime_error("cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<double> readStance(const std::string& path, const RobotModel& model)
+{
+  std::vector<double> q(model.joints().size(), 0.0);
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line))
+  {
+    line = line.substr(0, line.find('#'));
+    const auto colon = line.find(':');
+    if (colon == std::string::npos)
+      continue;
+    std::string key = line.substr(0, colon);
+    key.erase(0, key.find_first_not_of(' '));
+    key.erase(key.find_last_not_of(' ') + 1);
+    const int j = model.jointIndex(key);
+    if (j >= 0)
+      q[j] = std::stod(line.substr(colon + 1));
+  }
+  return q;
+}
+
+struct Stats
+{
+  double median, p99;
+};
+
+Stats stats(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 99 / 100)]};
+}
+
+using Clock = std::chrono::steady_clock;
+
+void run(const char* label, const RobotModel& model, const TerrainConfig& tc, SimConfig cfg, double seconds)
+{
+  Simulator sim(model, Terrain(tc), cfg);
+  const int steps = static_cast<int>(seconds / (1e-9 * cfg.physics.control_period_ns));
+  for (int k = 0; k < 300; ++k)  // settle
+    sim.step();
+  std::vector<double> full(steps), bare(steps * cfg.physics.substeps);
+  const std::vector<double> hold = sim.targets();
+  const auto t0 = Clock::now();
+  for (int k = 0; k < steps; ++k)
+  {
+    const auto a = Clock::now();
+    sim.setCommand(hold);
+    sim.step();
+    full[k] = std::chrono::duration<double, std::micro>(Clock::now() - a).count();
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  for (std::size_t k = 0; k < bare.size(); ++k)
+  {
+    const auto a = Clock::now();
+    sim.stepPhysicsOnly();
+    bare[k] = std::chrono::duration<double, std::micro>(Clock::now() - a).count();
+  }
+  const Stats f = stats(full);
+  const Stats b = stats(bare);
+  const double dt_us = 1e-3 * cfg.physics.control_period_ns;
+  std::printf(
+      "%-34s control step %7.1f us median %7.1f us p99 | per substep %6.1f us vs bare ODE %6.1f us "
+      "median (p99 %6.1f) | RTF %5.1f (median-based %5.1f)\n",
+      label, f.median, f.p99, f.median / cfg.physics.substeps, b.median, b.p99, steps * 1e-6 * dt_us / wall,
+      dt_us / f.median);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const std::string urdf = argc > 1 ? argv[1] : URDF_PATH;
+  const std::string stance = argc > 2 ? argv[2] : std::string(URDF_PATH) + "/../../config/nominal_stance.yaml";
+  const double seconds = argc > 3 ? std::stod(argv[3]) : 20.0;
+  try
+  {
+    const RobotModel model = RobotModel::fromUrdf(readFile(urdf));
+    SimConfig cfg;
+    cfg.initial.joints = readStance(stance, model);
+    TerrainConfig flat;
+    TerrainConfig bumps;
+    bumps.type = TerrainConfig::Type::kBumps;
+    std::printf(
+        "model: %zu bodies, %zu joints, %.3f kg; control period %.2f ms in %d substeps; %g s simulated "
+        "per case\n",
+        model.bodies().size(), model.joints().size(), model.totalMass(), 1e-6 * cfg.physics.control_period_ns,
+        cfg.physics.substeps, seconds);
+    run("flat, 50 iterations", model, flat, cfg, seconds);
+    run("bumps 2 cm, 50 iterations", model, bumps, cfg, seconds);
+    SimConfig fast = cfg;
+    fast.physics.iterations = 20;
+    run("flat, 20 iterations", model, flat, fast, seconds);
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "sim_benchmark: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

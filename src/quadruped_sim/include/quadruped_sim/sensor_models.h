@@ -1,0 +1,148 @@
+// ROS-free models of the robot's sensors and of the worker pushing the handle. Each takes time steps
+// and true values as arguments and draws its noise from a generator the caller owns (and seeds), so
+// that a run is reproducible. Nothing here allocates after construction.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace quadruped_sim
+{
+using Rng = std::mt19937_64;
+
+// MPU-9250-like IMU: white noise + bias random walk, the DLPF as a first-order lag whose low-frequency
+// group delay is `filter_delay`, and a magnetometer with white noise.
+struct ImuConfig
+{
+  double gyro_noise_density = 1.745e-4;                                     // [rad/s/sqrt(Hz)]
+  double accel_noise_density = 2.94e-3;                                     // [m/s^2/sqrt(Hz)]
+  double gyro_bias_random_walk = 1.0e-5;                                    // [rad/s^2/sqrt(Hz)]
+  double accel_bias_random_walk = 1.0e-4;                                   // [m/s^3/sqrt(Hz)]
+  double gyro_bias_initial_std = 0.0;                                       // [rad/s] zero-rate offset drawn at reset
+  double accel_bias_initial_std = 0.0;                                      // [m/s^2]
+  double filter_delay = 0.0039;                                             // [s]
+  Eigen::Vector3d mag_field_world = Eigen::Vector3d(0.0, 3.0e-5, -3.5e-5);  // [T] ENU
+  double mag_noise_std = 6.0e-7;                                            // [T]
+};
+
+struct ImuSample
+{
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();     // [rad/s] imu_link
+  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();  // [m/s^2] specific force, imu_link
+  Eigen::Vector3d magnetic_field = Eigen::Vector3d::Zero();       // [T] imu_link
+};
+
+class ImuModel
+{
+public:
+  explicit ImuModel(const ImuConfig& config);  // throws std::invalid_argument on negative or non-finite values
+  void reset(Rng& rng);
+  // One sample after `dt` seconds: true angular velocity and specific force in imu_link, and the
+  // world-to-imu rotation for the magnetometer.
+  const ImuSample& update(double dt, const Eigen::Vector3d& gyro, const Eigen::Vector3d& specific_force,
+                          const Eigen::Matrix3d& world_to_imu, Rng& rng);
+  const ImuSample& sample() const
+  {
+    return out_;
+  }
+  // Standard deviation of one sample's white noise at sample period dt (what the covariances report).
+  double gyroStd(double dt) const;
+  double accelStd(double dt) const;
+  const ImuConfig& config() const
+  {
+    return c_;
+  }
+
+private:
+  ImuConfig c_;
+  std::normal_distribution<double> n_{0.0, 1.0};
+  bool primed_ = false;
+  Eigen::Vector3d gyro_lp_, accel_lp_, gyro_bias_, accel_bias_;
+  ImuSample out_;
+};
+
+// One-axis load cell behind an HX711: sample-and-hold at `rate` with white noise.
+struct LoadCellConfig
+{
+  double rate = 80.0;       // [Hz] HX711 output data rate (80 or 10)
+  double noise_std = 0.05;  // [N]
+};
+
+class LoadCellModel
+{
+public:
+  explicit LoadCellModel(const LoadCellConfig& config);
+  void reset();
+  // Advance to time t [s] with the true force [N]; returns the held reading.
+  double update(double t, double true_force, Rng& rng);
+  double value() const
+  {
+    return value_;
+  }
+
+private:
+  LoadCellConfig c_;
+  std::normal_distribution<double> n_{0.0, 1.0};
+  double next_sample_ = 0.0;
+  double value_ = 0.0;
+};
+
+// The worker's hand on the handle.
+struct HumanConfig
+{
+  enum class Mode
+  {
+    kOff,
+    kConstant,
+    kWalker
+  };
+  enum class Profile
+  {
+    kConstant,
+    kSteps,
+    kRamp
+  };
+  Mode mode = Mode::kOff;
+  double constant_force = 10.0;  // [N] along loadcell_link +x (constant mode)
+  double stiffness = 300.0;      // [N/m] arm spring (walker)
+  double damping = 30.0;         // [N s/m] arm damper (walker)
+  double max_force = 80.0;       // [N] the worker never pushes harder than this
+  Profile profile = Profile::kConstant;
+  double start_time = 1.0;                      // [s] the walker starts walking
+  double speed = 0.15;                          // [m/s] constant speed, or final speed of the ramp
+  double ramp_time = 5.0;                       // [s] ramp duration
+  std::vector<double> step_times;               // [s] steps profile: speed changes to step_speeds[i] at step_times[i]
+  std::vector<double> step_speeds;              // [m/s]
+  static Mode parseMode(const std::string& s);  // off, constant, walker
+  static Profile parseProfile(const std::string& s);  // constant, steps, ramp
+};
+
+class HumanModel
+{
+public:
+  explicit HumanModel(const HumanConfig& config);  // throws std::invalid_argument on bad values
+  // Start with the hand on the handle (world position) and no force.
+  void reset(const Eigen::Vector3d& handle_world);
+  double walkSpeed(double t) const;  // [m/s] at time t
+  // Force [N, world] the hand applies to the handle after advancing by dt to time t.
+  // `forward` is the robot's horizontal heading (unit, world): the walker follows the robot's path.
+  Eigen::Vector3d update(double t, double dt, const Eigen::Vector3d& handle_world, const Eigen::Vector3d& handle_vel,
+                         const Eigen::Vector3d& forward, const Eigen::Vector3d& loadcell_x_world);
+  const Eigen::Vector3d& handPosition() const
+  {
+    return hand_;
+  }
+  const HumanConfig& config() const
+  {
+    return c_;
+  }
+
+private:
+  HumanConfig c_;
+  Eigen::Vector3d hand_ = Eigen::Vector3d::Zero();
+};
+}  // namespace quadruped_sim

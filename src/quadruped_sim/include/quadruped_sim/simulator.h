@@ -1,0 +1,263 @@
+// ROS-free simulator core: the robot of a RobotModel in an ODE 0.16 world on a Terrain, with XM430
+// servo models, IMU, load cell, a human at the handle and external disturbances. Time advances only
+// through step(); the caller (sim_node, tests, benchmark) owns the clock. One instance per thread
+// (this ODE build has no thread-local storage: use it from a single thread).
+#pragma once
+
+#include "quadruped_sim/robot_model.h"
+#include "quadruped_sim/sensor_models.h"
+#include "quadruped_sim/terrain.h"
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace quadruped_sim
+{
+struct PhysicsConfig
+{
+  std::int64_t control_period_ns = 3300000;  // [ns] one control cycle (DESIGN.md section 4)
+  int substeps = 3;                          // physics steps per control cycle
+  double gravity = 9.80665;                  // [m/s^2]
+  int iterations = 50;                       // ODE quickstep iterations
+  double sor = 1.3;                          // quickstep over-relaxation
+  double erp = 0.2;                          // world ERP (joints)
+  double cfm = 1e-9;                         // world CFM (joints)
+  double contact_mu = 1.0;                   // Coulomb friction (dContactApprox1)
+  double contact_erp = 0.2;                  // contact ERP
+  double contact_cfm = 1e-5;                 // contact CFM
+  double max_correcting_vel = 1.0;           // [m/s] ODE contact max correcting velocity
+  double surface_layer = 0.001;              // [m] ODE contact surface layer
+  std::uint32_t seed = 1;                    // dRandSetSeed and sensor noise
+};
+
+struct ServoConfig
+{
+  double position_gain = 37.0;        // [1/s] velocity command per rad of position error
+  double back_emf_damping = -1.0;     // [N m s/rad] motor-row CFM = 1/b; < 0: URDF <dynamics damping>; 0: off
+  double max_torque = -1.0;           // [N m] < 0: URDF <limit effort>
+  double max_velocity = -1.0;         // [rad/s] < 0: URDF <limit velocity>
+  double latency = 0.0033;            // [s] from command to motor
+  int position_resolution = 4096;     // steps per turn in /joint_states (0: no quantisation)
+  double velocity_resolution = 0.0;   // [rad/s] /joint_states velocity step (0: none)
+  bool velocity_feedforward = false;  // add the commanded velocity to the servo's velocity command
+};
+
+struct InitialState
+{
+  double x = 0.0;              // [m] base_link in world
+  double y = 0.0;              // [m]
+  double yaw = 0.0;            // [rad]
+  double height = 0.15;        // [m] base_link above the highest terrain point under the feet
+  double drop = 0.0;           // [m] extra clearance: the robot is released this high
+  std::vector<double> joints;  // [rad] initial positions = initial servo targets (joint order)
+  bool fix_base = false;       // base_link welded to the world (servo tests, bench)
+};
+
+struct SimConfig
+{
+  PhysicsConfig physics;
+  ServoConfig servo;
+  ImuConfig imu;
+  LoadCellConfig loadcell;
+  HumanConfig human;
+  InitialState initial;
+  double fall_tilt = 1.0471975511965976;  // [rad] tilt beyond which the robot counts as fallen
+  std::string imu_frame = "imu_link";
+  std::string loadcell_frame = "loadcell_link";
+};
+
+struct GroundTruth
+{
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // base_link in world
+  Eigen::Vector3d linear = Eigen::Vector3d::Zero();        // [m/s] base_link origin, in base_link
+  Eigen::Vector3d angular = Eigen::Vector3d::Zero();       // [rad/s] in base_link
+};
+
+struct SimCounters
+{
+  std::uint64_t steps = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t clamped = 0;           // command values outside the joint limits, clamped
+  std::uint64_t non_finite = 0;        // NaN/inf command values, replaced by the previous target
+  std::uint64_t latency_overflow = 0;  // commands dropped because the latency queue was full
+};
+
+class Simulator
+{
+public:
+  // Throws std::invalid_argument on inconsistent configuration (naming the parameter).
+  Simulator(RobotModel model, Terrain terrain, SimConfig config);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  // Back to the initial state: world rebuilt, time 0, seeds restored, targets = initial joints.
+  void reset();
+
+  // Servo targets in joint order [rad] (velocity optional, may be null or empty). They reach the
+  // motors after servo.latency. Out-of-range values are clamped to the URDF limits, NaN/inf keep the
+  // previous target; both are counted. Returns the number of values changed. Throws
+  // std::invalid_argument only for a size mismatch.
+  int setCommand(const std::vector<double>& position, const std::vector<double>* velocity = nullptr);
+
+  void setTorqueEnabled(bool on);
+  bool torqueEnabled() const
+  {
+    return torque_on_;
+  }
+  // Force [N] and torque [N m] (world axes) on base_link's centre of mass for `duration` seconds from now.
+  void applyWrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration);
+  // Test hook: external torque [N m] about joint j's axis, on the child (reaction on the parent), until changed.
+  void setExternalJointTorque(int joint, double torque);
+
+  // One control period: physics substeps, then sensors at the new time.
+  void step();
+  // Bare physics substep of the same world (collision + quickstep, no servo/sensor work): benchmark baseline.
+  void stepPhysicsOnly();
+
+  std::int64_t timeNs() const
+  {
+    return time_ns_;
+  }
+  double time() const
+  {
+    return 1e-9 * static_cast<double>(time_ns_);
+  }
+  const RobotModel& model() const
+  {
+    return model_;
+  }
+  const Terrain& terrain() const
+  {
+    return terrain_;
+  }
+  const SimConfig& config() const
+  {
+    return config_;
+  }
+  std::size_t jointCount() const
+  {
+    return model_.joints().size();
+  }
+
+  // /joint_states as the servo reports them (quantised) and the true values.
+  const std::vector<double>& jointPositions() const
+  {
+    return q_meas_;
+  }
+  const std::vector<double>& jointVelocities() const
+  {
+    return dq_meas_;
+  }
+  const std::vector<double>& jointEfforts() const
+  {
+    return effort_;
+  }
+  const std::vector<double>& trueJointPositions() const
+  {
+    return q_true_;
+  }
+  const std::vector<double>& targets() const
+  {
+    return target_active_;
+  }
+  const ImuSample& imu() const
+  {
+    return imu_model_.sample();
+  }
+  double imuGyroStd() const;
+  double imuAccelStd() const;
+  double loadcellForce() const
+  {
+    return loadcell_model_.value();
+  }
+  double trueHandleForce() const
+  {
+    return handle_force_;
+  }
+  const Eigen::Vector3d& handPosition() const
+  {
+    return human_.handPosition();
+  }
+  const GroundTruth& groundTruth() const
+  {
+    return truth_;
+  }
+  bool fallen() const
+  {
+    return fallen_;
+  }
+  bool trunkContact() const
+  {
+    return trunk_contact_;
+  }
+  double tilt() const
+  {
+    return tilt_;
+  }
+  const SimCounters& counters() const
+  {
+    return counters_;
+  }
+  // World pose of a model frame (FrameSpec index) or of a body's link frame.
+  Eigen::Isometry3d framePose(int frame) const;
+  Eigen::Isometry3d linkPose(int body) const;
+  // Height [m] of the ODE terrain geometry at (x, y), found with a vertical ray (NaN if it misses):
+  // checks the geometry ODE collides with against Terrain::height, e.g. the heightfield orientation.
+  double probeTerrainHeight(double x, double y) const;
+  // Deepest penetration [m, >= 0] of any contact in the last substep.
+  double maxPenetration() const
+  {
+    return max_penetration_;
+  }
+
+private:
+  struct Ode;
+  void build();
+  void destroy();
+  void servoUpdate(double t);
+  void substep(double t, double dt);
+  void sense(double dt);
+
+  RobotModel model_;
+  Terrain terrain_;
+  SimConfig config_;
+  std::unique_ptr<Ode> ode_;
+  Rng rng_;
+  unsigned long ode_rand_ = 1;  // this simulator's state of ODE's global dRand generator
+  ImuModel imu_model_;
+  LoadCellModel loadcell_model_;
+  HumanModel human_;
+
+  // Per-joint servo parameters and state.
+  std::vector<double> kp_, vmax_, tmax_, cfm_, lower_, upper_;
+  std::vector<double> target_cmd_, vel_cmd_, target_active_, vel_active_, ext_torque_;
+  // Latency queue: fixed ring of pending commands (no allocation per step).
+  static constexpr int kQueue = 64;
+  std::vector<double> queue_pos_, queue_vel_;
+  std::array<std::int64_t, kQueue> queue_time_{};
+  int queue_head_ = 0;
+  int queue_size_ = 0;
+
+  std::vector<double> q_true_, q_meas_, dq_meas_, effort_;
+  std::int64_t time_ns_ = 0;
+  bool torque_on_ = true;
+  Eigen::Vector3d wrench_force_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d wrench_torque_ = Eigen::Vector3d::Zero();
+  std::int64_t wrench_end_ns_ = 0;
+  double handle_force_ = 0.0;
+  Eigen::Vector3d imu_vel_prev_ = Eigen::Vector3d::Zero();
+  GroundTruth truth_;
+  bool fallen_ = false;
+  bool trunk_contact_ = false;
+  double tilt_ = 0.0;
+  double max_penetration_ = 0.0;
+  int imu_frame_ = -1;
+  int loadcell_frame_ = -1;
+  SimCounters counters_;
+};
+}  // namespace quadruped_sim

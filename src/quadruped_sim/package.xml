@@ -1,0 +1,37 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>quadruped_sim</name>
+  <version>0.1.0</version>
+  <description>
+    Headless ODE simulator of the quadruped (replaces Gazebo): the robot from robot_description, XM430 servo
+    models, IMU, load cell, terrain, a human pushing the handle, lockstep with the control chain. sim_node
+    publishes the same topics as the real robot.
+  </description>
+  <maintainer email="dev@quadruped-assist.invalid">Quadruped assist developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <buildtool_depend>pkg-config</buildtool_depend>
+
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>eigen</depend>
+  <depend>geometry_msgs</depend>
+  <depend>libode-dev</depend>
+  <depend>nav_msgs</depend>
+  <depend>quadruped_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>urdfdom</depend>
+
+  <test_depend>kdl_parser</test_depend>
+  <test_depend>orocos_kdl</test_depend>
+  <test_depend>quadruped_description</test_depend>
+  <test_depend>robot_state_publisher</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>rostest</test_depend>
+</package>
