@@ -25,6 +25,12 @@ control_period: 0.0033     # Delta t [s], control period of the joint source [Ta
                            # rate check in diagnostics; the gait integrates the real stamp differences)
 max_dt: 0.05               # [s] a longer gap between two /joint_states is integrated as this much
 body_height_rate: 0.05     # [m/s] maximum rate of body height changes
+servo_lag_compensation: 0.03 # [s] tau: while walking send p + tau dp/dt (inverse of a first-order servo
+                           # lag: position loop time constant + bus delay) so the real foot follows the plan; 0: off
+liftoff_from_measured: false  # swing start p0: true = FK of the measured joints at lift-off (paper),
+                           # false = the last commanded target (no jump when the servos lag the command)
+touchdown_at_liftoff_height: false  # true: a swing ends at the foot height measured (FK) at lift-off,
+                           # false: at the nominal -(h - r) (paper eq. 8)
 # nominal_stance/<joint>: joint angles [rad] of the nominal stance; gait.launch loads them from
 # quadruped_description/config/nominal_stance.yaml and the nominal foot x/y come from their FK.
 

@@ -7,16 +7,19 @@
   <!-- config: the gait parameter file, normally quadruped_bringup/config/gait.yaml (sim.launch passes it;
        quadruped_bringup depends on this package, not the other way round). -->
   <arg name="config" doc="gait parameter YAML"/>
+  <arg name="overrides" default="" doc="optional YAML loaded after config (experiments, tests)"/>
 
   <node name="gait_node" pkg="quadruped_gait" type="gait_node" output="screen" unless="$(arg nodelet)">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" ns="nominal_stance" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <param name="gait" value="$(arg gait)"/>
+    <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
   </node>
   <node name="gait_node" pkg="nodelet" type="nodelet" args="load quadruped_gait/GaitNodelet $(arg manager)"
         output="screen" if="$(arg nodelet)">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" ns="nominal_stance" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <param name="gait" value="$(arg gait)"/>
+    <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
   </node>
 </launch>

@@ -69,6 +69,7 @@ void validateParams(const GaitParams& p)
   }
   requirePositive(p.body_height_rate, "body_height_rate");
   requirePositive(p.max_dt, "max_dt");
+  requireNonNegative(p.servo_lag_compensation, "servo_lag_compensation");
 }
 
 const char* modeName(Mode mode)
@@ -320,7 +321,7 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
     {
       // Lift-off: p0 from FK of the measured joints (paper section 3.2).
       leg.in_stance = false;
-      leg.p0 = measuredFoot(i, measured, leg.p);
+      leg.p0 = params_.liftoff_from_measured ? measuredFoot(i, measured, leg.p) : leg.p;
       leg.entry = s;  // > 0 only right after a change of gait put the leg mid-swing
     }
     const double remaining = 1.0 - leg.entry;
@@ -330,7 +331,7 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
     plan.v = v;
     plan.w = w;
     plan.duration = phase_.swingDuration() * remaining;
-    plan.ground_z = nominal.z();
+    plan.ground_z = params_.touchdown_at_liftoff_height ? leg.p0.z() : nominal.z();
     plan.step_height = step_height_;
     leg.p = swingPosition(plan, remaining > 1e-9 ? (s - leg.entry) / remaining : 1.0);
   }
@@ -446,12 +447,19 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
   odom_.update(dt, moving ? filter_.output().v : Eigen::Vector2d::Zero(), omega_d_, heading_.yaw(t));
 
   FootTargets out;
+  const bool compensate = moving && params_.servo_lag_compensation > 0.0 && have_planned_prev_ && dt > 0.0;
   for (std::size_t i = 0; i < kLegs; ++i)
   {
     out.position[i] = legs_[i].p;
+    if (compensate)
+    {
+      out.position[i] += params_.servo_lag_compensation * (legs_[i].p - planned_prev_[i]) / dt;
+    }
+    planned_prev_[i] = legs_[i].p;
     out.in_stance[i] = legs_[i].in_stance;
     out.phase[i] = phase_.legPhase(i);
   }
+  have_planned_prev_ = true;
   targets_ = out;
   return targets_;
 }

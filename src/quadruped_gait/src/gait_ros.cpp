@@ -136,6 +136,9 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.sit_body_height = required<double>(pnh, "sit_body_height");
   p.body_height_rate = required<double>(pnh, "body_height_rate");
   p.max_dt = required<double>(pnh, "max_dt");
+  p.servo_lag_compensation = required<double>(pnh, "servo_lag_compensation");
+  p.touchdown_at_liftoff_height = required<bool>(pnh, "touchdown_at_liftoff_height");
+  p.liftoff_from_measured = required<bool>(pnh, "liftoff_from_measured");
 
   // Nominal stance x, y: FK of the nominal joint angles (quadruped_description/config/nominal_stance.yaml).
   for (std::size_t i = 0; i < kLegs; ++i)

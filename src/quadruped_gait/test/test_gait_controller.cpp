@@ -344,3 +344,81 @@ TEST(GaitController, NanJointReadingFallsBackToLastTarget)
     EXPECT_TRUE(out->position[i].allFinite());
   }
 }
+
+TEST(GaitController, ServoLagCompensationLeadsTheFootByTauTimesVelocity)
+{
+  GaitParams p = test::params();
+  Loop plain(p);
+  p.servo_lag_compensation = 0.03;
+  Loop comp(p);
+  plain.standUp();
+  comp.standUp();
+  plain.run(1.0, 0.1);
+  comp.run(1.0, 0.1);
+  plain.gait.setCommand(plain.t, 0.1, 0.0, 0.0);
+  comp.gait.setCommand(comp.t, 0.1, 0.0, 0.0);
+  const FootTargets a = plain.step();
+  const FootTargets b = comp.step();
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    ASSERT_EQ(a.in_stance[i], b.in_stance[i]);
+    if (a.in_stance[i])
+    {
+      // Stance foot moves at -v: the target leads by -v tau.
+      // (1e-5: the two runs' swings started from slightly different measured feet.)
+      EXPECT_NEAR(b.position[i].x() - a.position[i].x(), -0.1 * 0.03, 1e-5);
+      EXPECT_NEAR(b.position[i].z(), a.position[i].z(), 1e-5);
+    }
+  }
+  // Standing: no compensation (nothing moves).
+  comp.run(2.0, 0.0, 0.0, 0.0, false);
+  EXPECT_TRUE(allAtNominal(comp.gait, comp.step()));
+}
+
+TEST(GaitController, LiftOffFromMeasuredOrFromLastTarget)
+{
+  // FK that reports every foot 5 mm ahead of where it was commanded (a lagging servo).
+  const ForwardKinematics lagging = [](std::size_t, const Eigen::Vector3d& q) {
+    return Eigen::Vector3d(q.x() + 0.005, q.y(), q.z());
+  };
+  for (const bool measured : {true, false})
+  {
+    GaitParams p = test::params();
+    p.liftoff_from_measured = measured;
+    GaitController g(p, lagging);
+    LegJoints joints;
+    double t = 0.0;
+    std::optional<FootTargets> prev;
+    double liftoff_jump = 0.0;
+    for (int k = 0; k < 1200; ++k)
+    {
+      t += kDt;
+      g.setCommand(t, 0.1, 0.0, 0.0);
+      if (prev)
+      {
+        joints = prev->position;
+      }
+      else
+      {
+        for (auto& q : joints)
+        {
+          q = Eigen::Vector3d(0.0, 0.0, -0.1);
+        }
+      }
+      const auto out = g.update(t, &joints);
+      if (prev && g.mode() == Mode::kWalking && prev->in_stance[0] && !out->in_stance[0])
+      {
+        liftoff_jump = std::max(liftoff_jump, std::abs(out->position[0].x() - prev->position[0].x()));
+      }
+      prev = out;
+    }
+    if (measured)
+    {
+      EXPECT_GT(liftoff_jump, 0.004);  // p0 = FK(measured): the target jumps to the measured foot
+    }
+    else
+    {
+      EXPECT_LT(liftoff_jump, 0.001);  // continuous command
+    }
+  }
+}

@@ -14,6 +14,7 @@ Prints the measured figures (they end up in the test log) and asserts on them.
 """
 import math
 import threading
+import time
 import unittest
 
 import rospy
@@ -77,10 +78,10 @@ class SimWalk(unittest.TestCase):
         max_drift = rospy.get_param("~max_drift", 0.01)
         stand_time = rospy.get_param("~stand_time", 1.0)
 
-        wall_end = rospy.WallTime.now() + rospy.WallDuration(120.0)
+        wall_end = time.monotonic() + 120.0
         while not rospy.is_shutdown() and self.mode != "standing":
-            self.assertLess(rospy.WallTime.now(), wall_end, "gait never reached 'standing' (mode %s)" % self.mode)
-            rospy.sleep(0.05)
+            self.assertLess(time.monotonic(), wall_end, "gait never reached 'standing' (mode %s)" % self.mode)
+            time.sleep(0.05)
         self.sleep_sim(stand_time)
 
         cmd = Twist()

@@ -41,6 +41,17 @@ struct GaitParams
   double sit_body_height = 0.0;      // body height when sat [m]
   double body_height_rate = 0.0;     // max rate of body height changes [m/s]
   double max_dt = 0.0;               // longer gaps between cycles are clamped to this [s]
+  // Servo lag compensation: while walking the target sent is p + tau dp/dt, the inverse of a first-order
+  // servo lag tau, so that the real foot follows the planned trajectory (touchdown with zero
+  // ground-relative velocity) rather than a smoothed, delayed copy [s]; 0: off.
+  double servo_lag_compensation = 0.0;
+  // Swing ends at the height the foot had at lift-off (FK of the measured joints) instead of the
+  // nominal -(h - r): loaded stance legs give a little (servo compliance), so the ground is closer to
+  // the body than commanded and a swing to the nominal height would touch down early and scuff.
+  bool touchdown_at_liftoff_height = false;
+  // Lift-off point p0 of a swing: true = FK of the measured joints (paper section 3.2), false = the
+  // last commanded target (continuous command; the measured foot lags the command by the servo lag).
+  bool liftoff_from_measured = true;
 };
 // Throws std::invalid_argument naming the bad parameter.
 void validateParams(const GaitParams& params);
@@ -180,6 +191,8 @@ private:
   GaitOdometry odom_;
   std::array<Leg, kLegs> legs_{};
   std::array<Eigen::Vector3d, kLegs> interp_from_{};
+  std::array<Eigen::Vector3d, kLegs> planned_prev_{};
+  bool have_planned_prev_ = false;
   Mode mode_ = Mode::kWaiting;
   double t_prev_ = 0.0;
   double t_mode_ = 0.0;
