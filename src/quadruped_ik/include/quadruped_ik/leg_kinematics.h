@@ -11,6 +11,11 @@
 #include <string>
 #include <vector>
 
+namespace KDL
+{
+class Chain;
+}
+
 namespace quadruped_ik
 {
 // Leg order used everywhere in the stack (DESIGN.md section 2).
@@ -29,11 +34,12 @@ struct IkOptions
 
 struct IkResult
 {
-  bool reached = false;   // false: target out of reach or outside the joint limits; q is the nearest found
-  double error = 0.0;     // [m] distance between FK(q) and the target
+  bool reached = false;  // false: target out of reach or outside the joint limits; q is the nearest found
+  double error = 0.0;    // [m] distance between FK(q) and the target
   int iterations = 0;
 };
 
+// Not thread-safe: forward() and inverse() reuse solver workspaces; use one instance per thread.
 class LegKinematics
 {
 public:
@@ -57,6 +63,15 @@ public:
   // Never produces NaN: an unreachable target leaves the nearest reachable solution found and
   // reached = false. Throws std::invalid_argument on NaN/inf in target or seed (q is left unchanged).
   IkResult inverse(std::size_t leg, const Eigen::Vector3d& target, Eigen::Vector3d& q) const;
+
+  // --- additions beyond the agreed API ---
+  // Index of leg `name` in kLegNames; throws std::invalid_argument for an unknown name.
+  static std::size_t legIndex(const std::string& name);
+  // The KDL chain base_link -> <leg>_foot (e.g. for the closed-form cross-check).
+  const KDL::Chain& chain(std::size_t leg) const;
+  // Midpoint of the joint limits: a seed on the knee branch the limits allow.
+  Eigen::Vector3d midRange(std::size_t leg) const;
+  const IkOptions& options() const;
 
 private:
   struct Impl;

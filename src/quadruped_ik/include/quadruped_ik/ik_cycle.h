@@ -1,0 +1,91 @@
+// ROS-free logic of ik_node for one control cycle: map named foot targets to the four legs, solve
+// IK for all of them warm-started from the previous cycle (or from the measured joint angles),
+// and decide whether the cycle may be published (only if every leg reached its target).
+#pragma once
+
+#include "quadruped_ik/leg_kinematics.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace quadruped_ik
+{
+struct IkCycleOptions
+{
+  // [s] if the previous solution is older than this (controller paused, sim reset), seed the
+  // next solve from the measured joint angles instead of the previous solution.
+  double reseed_after = 0.5;
+};
+
+struct IkCycleResult
+{
+  bool ok = false;                           // true: every leg reached its target, `q` may be published
+  std::array<Eigen::Vector3d, kLegCount> q;  // per leg, kLegNames order [rad]
+  std::array<IkResult, kLegCount> legs;
+  std::string error;  // why the cycle failed (empty when ok)
+};
+
+struct IkCycleCounters
+{
+  std::uint64_t cycles = 0;       // foot-target messages handled
+  std::uint64_t published = 0;    // cycles with a complete solution
+  std::uint64_t failed = 0;       // cycles not published (sum of the next two)
+  std::uint64_t bad_input = 0;    // malformed or non-finite foot targets
+  std::uint64_t unreachable = 0;  // cycles with at least one unreachable leg
+  std::uint64_t unreachable_legs = 0;
+  std::uint64_t bad_joint_states = 0;  // measured joint states ignored (incomplete, non-finite)
+  std::uint64_t reseeds = 0;           // solves seeded from the measured joint angles
+};
+
+class IkCycle
+{
+public:
+  explicit IkCycle(LegKinematics kinematics, const IkCycleOptions& options = IkCycleOptions());
+
+  // The 12 joint names in command order: legs fr, fl, br, bl, each root to tip.
+  const std::vector<std::string>& jointNames() const
+  {
+    return joint_names_;
+  }
+  const LegKinematics& kinematics() const
+  {
+    return kin_;
+  }
+
+  // Measured joint angles (any order, any extra joints). Returns false and keeps the previous
+  // measurement if one of the 12 leg joints is missing or not finite, or the arrays differ in size.
+  bool setMeasured(const std::vector<std::string>& names, const std::vector<double>& positions);
+
+  // Solve one cycle. `names` and `targets` (base_link, m) must hold each of fr, fl, br, bl exactly
+  // once, in any order; `t` [s] is the cycle's stamp. On success the solution becomes the next
+  // warm start; on failure the warm start stays the last published solution. Never throws for
+  // bad input: it is reported in the result.
+  IkCycleResult solve(const std::vector<std::string>& names, const std::vector<Eigen::Vector3d>& targets, double t);
+
+  const IkCycleCounters& counters() const
+  {
+    return counters_;
+  }
+  // True if the last solve started from measured angles rather than a previous solution.
+  bool lastSeededFromMeasurement() const
+  {
+    return last_reseeded_;
+  }
+
+private:
+  LegKinematics kin_;
+  IkCycleOptions options_;
+  std::vector<std::string> joint_names_;
+  std::array<Eigen::Vector3d, kLegCount> seed_;  // previous solution (or initial seed)
+  bool have_solution_ = false;
+  double t_solution_ = 0.0;
+  std::array<Eigen::Vector3d, kLegCount> measured_;
+  bool have_measured_ = false;
+  bool last_reseeded_ = false;
+  IkCycleCounters counters_;
+};
+}  // namespace quadruped_ik

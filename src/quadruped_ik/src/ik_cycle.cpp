@@ -1,0 +1,128 @@
+#include "quadruped_ik/ik_cycle.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <utility>
+
+namespace quadruped_ik
+{
+IkCycle::IkCycle(LegKinematics kinematics, const IkCycleOptions& options)
+  : kin_(std::move(kinematics)), options_(options)
+{
+  if (!(options_.reseed_after >= 0.0))
+    throw std::invalid_argument("IkCycle: reseed_after must be >= 0 s");
+  for (std::size_t leg = 0; leg < kLegCount; ++leg)
+  {
+    for (const auto& n : kin_.jointNames(leg))
+      joint_names_.push_back(n);
+    // Before any measurement: the middle of the joint ranges, which lies on the knee branch the
+    // URDF limits allow (a straight knee would be a singular seed).
+    seed_[leg] = kin_.midRange(leg);
+    measured_[leg] = seed_[leg];
+  }
+}
+
+bool IkCycle::setMeasured(const std::vector<std::string>& names, const std::vector<double>& positions)
+{
+  if (names.size() != positions.size())
+  {
+    ++counters_.bad_joint_states;
+    return false;
+  }
+  std::unordered_map<std::string, double> by_name;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    by_name[names[i]] = positions[i];
+  std::array<Eigen::Vector3d, kLegCount> m;
+  for (std::size_t leg = 0; leg < kLegCount; ++leg)
+  {
+    for (std::size_t j = 0; j < kJointsPerLeg; ++j)
+    {
+      const auto it = by_name.find(kin_.jointNames(leg)[j]);
+      if (it == by_name.end() || !std::isfinite(it->second))
+      {
+        ++counters_.bad_joint_states;
+        return false;
+      }
+      m[leg](j) = it->second;
+    }
+  }
+  measured_ = m;
+  have_measured_ = true;
+  return true;
+}
+
+IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::vector<Eigen::Vector3d>& targets,
+                             double t)
+{
+  ++counters_.cycles;
+  IkCycleResult out;
+  auto reject = [&](const std::string& why) {
+    ++counters_.failed;
+    ++counters_.bad_input;
+    out.ok = false;
+    out.error = why;
+    return out;
+  };
+  if (!std::isfinite(t))
+    return reject("stamp is not finite");
+  if (names.size() != kLegCount || targets.size() != kLegCount)
+    return reject("expected 4 named foot targets, got " + std::to_string(names.size()) + " names and " +
+                  std::to_string(targets.size()) + " positions");
+  std::array<int, kLegCount> slot;
+  slot.fill(-1);
+  for (std::size_t i = 0; i < kLegCount; ++i)
+  {
+    std::size_t leg;
+    try
+    {
+      leg = LegKinematics::legIndex(names[i]);
+    }
+    catch (const std::invalid_argument&)
+    {
+      return reject("unknown leg name '" + names[i] + "'");
+    }
+    if (slot[leg] >= 0)
+      return reject("leg '" + names[i] + "' given twice");
+    slot[leg] = static_cast<int>(i);
+    if (!targets[i].allFinite())
+      return reject("foot target of leg '" + names[i] + "' is not finite");
+  }
+
+  // Warm start from the previous solution unless it is stale (or time went backwards: sim reset).
+  const bool stale = !have_solution_ || t < t_solution_ || t - t_solution_ > options_.reseed_after;
+  last_reseeded_ = stale && have_measured_;
+  if (last_reseeded_)
+    ++counters_.reseeds;
+  const std::array<Eigen::Vector3d, kLegCount>& start = last_reseeded_ ? measured_ : seed_;
+
+  std::ostringstream failures;
+  std::size_t unreachable = 0;
+  for (std::size_t leg = 0; leg < kLegCount; ++leg)
+  {
+    out.q[leg] = start[leg];
+    out.legs[leg] = kin_.inverse(leg, targets[static_cast<std::size_t>(slot[leg])], out.q[leg]);
+    if (!out.legs[leg].reached)
+    {
+      ++unreachable;
+      failures << (unreachable > 1 ? ", " : "") << kLegNames[leg] << " (" << out.legs[leg].error * 1e3 << " mm short)";
+    }
+  }
+  if (unreachable > 0)
+  {
+    ++counters_.failed;
+    ++counters_.unreachable;
+    counters_.unreachable_legs += unreachable;
+    out.ok = false;
+    out.error = "unreachable: " + failures.str();
+    return out;
+  }
+  seed_ = out.q;
+  have_solution_ = true;
+  t_solution_ = t;
+  ++counters_.published;
+  out.ok = true;
+  return out;
+}
+}  // namespace quadruped_ik

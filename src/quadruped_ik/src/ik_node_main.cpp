@@ -1,0 +1,18 @@
+// ik_node: the IkNode class as a stand-alone process (the same class is the IkNodelet).
+#include "quadruped_ik/ik_node.h"
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "ik_node");
+  try
+  {
+    quadruped_ik::IkNode node(ros::NodeHandle(), ros::NodeHandle("~"), ros::this_node::getName());
+    ros::spin();
+  }
+  catch (const std::exception& e)
+  {
+    ROS_FATAL("%s", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,193 @@
+// rostest of ik_node / IkNodelet: foot targets in, /joint_commands out with the same stamps, FK of
+// the published angles (core library, URDF from /robot_description) reproduces the targets, a cycle
+// with a failing leg publishes nothing, and the failure shows in /diagnostics.
+#include "quadruped_ik/leg_kinematics.h"
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <quadruped_msgs/FootTargets.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+using quadruped_ik::kLegCount;
+using quadruped_ik::kLegNames;
+using quadruped_ik::LegKinematics;
+
+namespace
+{
+class IkNodeTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    std::string urdf;
+    ASSERT_TRUE(nh_.getParam("robot_description", urdf));
+    kin_ = std::make_unique<LegKinematics>(urdf);
+    pub_ = nh_.advertise<quadruped_msgs::FootTargets>("gait/foot_targets", 100);
+    sub_ = nh_.subscribe("joint_commands", 100, &IkNodeTest::onCommand, this);
+    diag_sub_ = nh_.subscribe("diagnostics", 100, &IkNodeTest::onDiagnostics, this);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(20.0);
+    while ((pub_.getNumSubscribers() == 0 || sub_.getNumPublishers() == 0) && ros::WallTime::now() < deadline)
+      ros::WallDuration(0.05).sleep();
+    ASSERT_GT(pub_.getNumSubscribers(), 0u) << "ik node does not subscribe to gait/foot_targets";
+    ASSERT_GT(sub_.getNumPublishers(), 0u) << "ik node does not publish joint_commands";
+    spinner_.start();
+  }
+  void onCommand(const sensor_msgs::JointState::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    commands_[msg->header.stamp.toNSec()] = *msg;
+  }
+  void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& s : msg->status)
+      if (s.name.find("IK solver") != std::string::npos)
+        for (const auto& kv : s.values)
+          if (kv.key == "failed cycles")
+            failed_cycles_reported_ = std::stoi(kv.value);
+  }
+  // Feet near their nominal positions (FK of the middle of the joint ranges) with an offset per stamp.
+  quadruped_msgs::FootTargets targets(double t, double dx, double dz) const
+  {
+    quadruped_msgs::FootTargets m;
+    m.header.stamp = ros::Time(t);
+    m.header.frame_id = "base_link";
+    for (std::size_t leg = 0; leg < kLegCount; ++leg)
+    {
+      const Eigen::Vector3d p = kin_->forward(leg, kin_->midRange(leg)) + Eigen::Vector3d(dx, 0.0, dz);
+      m.name.push_back(kLegNames[leg]);
+      geometry_msgs::Point pt;
+      pt.x = p.x();
+      pt.y = p.y();
+      pt.z = p.z();
+      m.position.push_back(pt);
+      m.in_stance.push_back(leg == 0 || leg == 3);
+      m.phase.push_back(0.0);
+    }
+    return m;
+  }
+  bool waitFor(std::uint64_t stamp_ns, double timeout)
+  {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (ros::WallTime::now() < deadline)
+    {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (commands_.count(stamp_ns))
+          return true;
+      }
+      ros::WallDuration(0.005).sleep();
+    }
+    return false;
+  }
+  void expectReproduces(const quadruped_msgs::FootTargets& sent)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = commands_.find(sent.header.stamp.toNSec());
+    ASSERT_NE(it, commands_.end());
+    const sensor_msgs::JointState& cmd = it->second;
+    ASSERT_EQ(cmd.name.size(), 12u);
+    ASSERT_EQ(cmd.position.size(), 12u);
+    for (std::size_t leg = 0; leg < kLegCount; ++leg)
+    {
+      Eigen::Vector3d q;
+      for (std::size_t j = 0; j < 3; ++j)
+      {
+        EXPECT_EQ(cmd.name[leg * 3 + j], kin_->jointNames(leg)[j]);
+        q(j) = cmd.position[leg * 3 + j];
+        EXPECT_GE(q(j), kin_->lowerLimits(leg)(j));
+        EXPECT_LE(q(j), kin_->upperLimits(leg)(j));
+      }
+      const Eigen::Vector3d p = kin_->forward(leg, q);
+      const auto& target = sent.position[leg];
+      EXPECT_LT((p - Eigen::Vector3d(target.x, target.y, target.z)).norm(), 1e-6) << kLegNames[leg];
+    }
+  }
+
+  ros::NodeHandle nh_;
+  ros::AsyncSpinner spinner_{1};
+  std::unique_ptr<LegKinematics> kin_;
+  ros::Publisher pub_;
+  ros::Subscriber sub_, diag_sub_;
+  std::mutex mutex_;
+  std::map<std::uint64_t, sensor_msgs::JointState> commands_;
+  int failed_cycles_reported_ = -1;
+};
+
+TEST_F(IkNodeTest, AnswersEveryCycleWithItsStampAndTheAnglesReachTheTargets)
+{
+  std::vector<quadruped_msgs::FootTargets> sent;
+  for (int k = 0; k < 50; ++k)
+  {
+    // A forward sweep with a little lift: every cycle a different target.
+    sent.push_back(targets(100.0 + 0.0033 * k, -0.025 + 0.001 * k, 0.01 * std::sin(0.2 * k)));
+    pub_.publish(sent.back());
+    ros::WallDuration(0.004).sleep();
+  }
+  for (const auto& m : sent)
+  {
+    ASSERT_TRUE(waitFor(m.header.stamp.toNSec(), 5.0)) << "no /joint_commands for stamp " << m.header.stamp;
+    expectReproduces(m);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  EXPECT_EQ(commands_.size(), sent.size());  // one answer per cycle, no others
+}
+
+TEST_F(IkNodeTest, FailingLegPublishesNothingForThatCycle)
+{
+  quadruped_msgs::FootTargets good1 = targets(200.0, 0.0, 0.0);
+  quadruped_msgs::FootTargets unreachable = targets(200.0033, 0.0, 0.0);
+  unreachable.position[2].z = -1.0;  // br far below its reach
+  quadruped_msgs::FootTargets nan = targets(200.0066, 0.0, 0.0);
+  nan.position[1].x = std::numeric_limits<double>::quiet_NaN();
+  quadruped_msgs::FootTargets missing = targets(200.0099, 0.0, 0.0);
+  missing.name.pop_back();
+  missing.position.pop_back();
+  quadruped_msgs::FootTargets good2 = targets(200.0132, 0.005, 0.0);
+  for (const auto* m : {&good1, &unreachable, &nan, &missing, &good2})
+  {
+    pub_.publish(*m);
+    ros::WallDuration(0.01).sleep();
+  }
+  ASSERT_TRUE(waitFor(good2.header.stamp.toNSec(), 5.0));
+  expectReproduces(good1);
+  expectReproduces(good2);
+  {
+    // Messages arrive in order: once good2 is answered, the failed cycles will not be.
+    std::lock_guard<std::mutex> lock(mutex_);
+    EXPECT_EQ(commands_.count(unreachable.header.stamp.toNSec()), 0u);
+    EXPECT_EQ(commands_.count(nan.header.stamp.toNSec()), 0u);
+    EXPECT_EQ(commands_.count(missing.header.stamp.toNSec()), 0u);
+  }
+  // The failures are counted in /diagnostics (published about once a second).
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  int reported = -1;
+  while (ros::WallTime::now() < deadline)
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      reported = failed_cycles_reported_;
+    }
+    if (reported >= 3)
+      break;
+    ros::WallDuration(0.05).sleep();
+  }
+  EXPECT_EQ(reported, 3);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_ik_node");
+  ros::NodeHandle nh;  // keep the node alive for the fixtures
+  return RUN_ALL_TESTS();
+}
