@@ -9,7 +9,7 @@ find_package(urdfdom REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES quadruped_ik_core quadruped_ik_nodelet
+  LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS diagnostic_updater kdl_parser nodelet quadruped_msgs roscpp sensor_msgs
   DEPENDS EIGEN3 orocos_kdl urdfdom)
 
@@ -19,27 +19,27 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${oroco
                     ${urdfdom_INCLUDE_DIRS})
 
 # ROS-free core: leg chains from the URDF, KDL FK/IK, closed-form cross-check, per-cycle logic.
-add_library(quadruped_ik_core src/closed_form_leg.cpp src/ik_cycle.cpp src/leg_kinematics.cpp)
-target_compile_features(quadruped_ik_core PUBLIC cxx_std_17)
-target_compile_options(quadruped_ik_core PRIVATE ${warnings})
-target_link_libraries(quadruped_ik_core ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
+add_library(${PROJECT_NAME}_core src/closed_form_leg.cpp src/ik_cycle.cpp src/leg_kinematics.cpp)
+target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
+target_compile_options(${PROJECT_NAME}_core PRIVATE ${warnings})
+target_link_libraries(${PROJECT_NAME}_core ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
 
 # ROS wrapper (one class) as a nodelet library; ik_node is a 5-line main around the same class.
-add_library(quadruped_ik_nodelet src/ik_node.cpp src/ik_nodelet.cpp)
-target_compile_options(quadruped_ik_nodelet PRIVATE ${warnings})
-target_link_libraries(quadruped_ik_nodelet quadruped_ik_core ${catkin_LIBRARIES})
-add_dependencies(quadruped_ik_nodelet ${catkin_EXPORTED_TARGETS})
+add_library(${PROJECT_NAME}_nodelet src/ik_node.cpp src/ik_nodelet.cpp)
+target_compile_options(${PROJECT_NAME}_nodelet PRIVATE ${warnings})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 
 add_executable(ik_node src/ik_node_main.cpp)
 target_compile_options(ik_node PRIVATE ${warnings})
-target_link_libraries(ik_node quadruped_ik_nodelet ${catkin_LIBRARIES})
+target_link_libraries(ik_node ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES})
 
 # Benchmark (not a test): IK time per control cycle, KDL vs closed form.
 add_executable(ik_benchmark src/ik_benchmark.cpp)
 target_compile_options(ik_benchmark PRIVATE ${warnings})
-target_link_libraries(ik_benchmark quadruped_ik_core)
+target_link_libraries(ik_benchmark ${PROJECT_NAME}_core)
 
-install(TARGETS quadruped_ik_core quadruped_ik_nodelet ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS ik_benchmark ik_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -51,14 +51,14 @@ if(CATKIN_ENABLE_TESTING)
   set(urdf_path "${quadruped_description_SOURCE_PREFIX}/urdf/quadruped.urdf")
   set(stance_path "${quadruped_description_SOURCE_PREFIX}/config/nominal_stance.yaml")
 
-  catkin_add_gtest(test_quadruped_ik test/test_closed_form.cpp test/test_ik_cycle.cpp test/test_leg_kinematics.cpp)
-  target_compile_options(test_quadruped_ik PRIVATE ${warnings})
-  target_compile_definitions(test_quadruped_ik PRIVATE URDF_PATH="${urdf_path}" STANCE_PATH="${stance_path}")
-  target_link_libraries(test_quadruped_ik quadruped_ik_core)
+  catkin_add_gtest(test_${PROJECT_NAME} test/test_closed_form.cpp test/test_ik_cycle.cpp test/test_leg_kinematics.cpp)
+  target_compile_options(test_${PROJECT_NAME} PRIVATE ${warnings})
+  target_compile_definitions(test_${PROJECT_NAME} PRIVATE URDF_PATH="${urdf_path}" STANCE_PATH="${stance_path}")
+  target_link_libraries(test_${PROJECT_NAME} ${PROJECT_NAME}_core)
 
   add_rostest_gtest(test_ik_node test/ik_node.test test/test_ik_node.cpp)
   target_compile_options(test_ik_node PRIVATE ${warnings})
-  target_link_libraries(test_ik_node quadruped_ik_core ${catkin_LIBRARIES})
+  target_link_libraries(test_ik_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(test_ik_node ${catkin_EXPORTED_TARGETS})
   add_rostest(test/ik_nodelet.test DEPENDENCIES test_ik_node)
   add_rostest(test/ik_node_defaults.test DEPENDENCIES test_ik_node)

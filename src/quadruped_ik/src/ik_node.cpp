@@ -1,4 +1,4 @@
-#include "quadruped_ik/ik_node.h"
+#include "ik_node.h"
 
 #include <chrono>
 #include <cmath>

@@ -1,5 +1,5 @@
 // ik_node: the IkNode class as a stand-alone process (the same class is the IkNodelet).
-#include "quadruped_ik/ik_node.h"
+#include "ik_node.h"
 
 int main(int argc, char** argv)
 {

@@ -1,5 +1,5 @@
 // quadruped_ik/IkNodelet: the IkNode class inside a nodelet manager (zero-copy with gait/sim).
-#include "quadruped_ik/ik_node.h"
+#include "ik_node.h"
 
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>

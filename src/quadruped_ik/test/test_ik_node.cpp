@@ -39,20 +39,45 @@ protected:
     ASSERT_GT(pub_.getNumSubscribers(), 0u) << "ik node does not subscribe to gait/foot_targets";
     ASSERT_GT(sub_.getNumPublishers(), 0u) << "ik node does not publish joint_commands";
     spinner_.start();
+    // "Connected" can precede the first delivered message: probe (stamps below kProbeEnd, not
+    // recorded) until the node's answer comes back, so no test message is lost to the handshake.
+    bool answered = false;
+    for (int k = 0; k < 200 && !answered; ++k)
+    {
+      pub_.publish(targets(1.0 + 0.001 * k, 0.0, 0.0));
+      const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(0.05);
+      while (!answered && ros::WallTime::now() < until)
+      {
+        ros::WallDuration(0.002).sleep();
+        std::lock_guard<std::mutex> lock(mutex_);
+        answered = probe_answered_;
+      }
+    }
+    ASSERT_TRUE(answered) << "ik node never answered a probe";
   }
   void onCommand(const sensor_msgs::JointState::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    commands_[msg->header.stamp.toNSec()] = *msg;
+    if (msg->header.stamp.toSec() < kProbeEnd)
+      probe_answered_ = true;
+    else
+      commands_[msg->header.stamp.toNSec()] = *msg;
   }
   void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& s : msg->status)
-      if (s.name.find("IK solver") != std::string::npos)
-        for (const auto& kv : s.values)
-          if (kv.key == "failed cycles")
-            failed_cycles_reported_ = std::stoi(kv.value);
+    {
+      if (s.name.find("IK solver") == std::string::npos)
+        continue;
+      for (const auto& kv : s.values)
+      {
+        if (kv.key == "failed cycles")
+          failed_cycles_reported_ = std::stoi(kv.value);
+        else if (kv.key == "seeded from joint_states")
+          reseeds_reported_ = std::stoi(kv.value);
+      }
+    }
   }
   // Feet near their nominal positions (FK of the middle of the joint ranges) with an offset per stamp.
   quadruped_msgs::FootTargets targets(double t, double dx, double dz) const
@@ -120,6 +145,9 @@ protected:
   std::mutex mutex_;
   std::map<std::uint64_t, sensor_msgs::JointState> commands_;
   int failed_cycles_reported_ = -1;
+  int reseeds_reported_ = -1;
+  bool probe_answered_ = false;
+  static constexpr double kProbeEnd = 50.0;  // [s] stamps of the probes are below this
 };
 
 TEST_F(IkNodeTest, AnswersEveryCycleWithItsStampAndTheAnglesReachTheTargets)
@@ -181,6 +209,45 @@ TEST_F(IkNodeTest, FailingLegPublishesNothingForThatCycle)
     ros::WallDuration(0.05).sleep();
   }
   EXPECT_EQ(reported, 3);
+}
+TEST_F(IkNodeTest, SeedsFromJointStatesAfterAPause)
+{
+  // Measured angles: the middle of the joint ranges, slightly off.
+  ros::Publisher js_pub = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (js_pub.getNumSubscribers() == 0 && ros::WallTime::now() < deadline)
+    ros::WallDuration(0.05).sleep();
+  ASSERT_GT(js_pub.getNumSubscribers(), 0u) << "ik node does not subscribe to joint_states";
+  sensor_msgs::JointState js;
+  js.header.stamp = ros::Time(499.0);
+  for (std::size_t leg = 0; leg < kLegCount; ++leg)
+    for (std::size_t j = 0; j < 3; ++j)
+    {
+      js.name.push_back(kin_->jointNames(leg)[j]);
+      js.position.push_back(kin_->midRange(leg)(static_cast<Eigen::Index>(j)) + 0.01);
+    }
+  js.velocity.assign(12, 0.0);
+  js.effort.assign(12, 0.0);
+  js_pub.publish(js);
+  ros::WallDuration(0.2).sleep();
+  // Long after the previous solution (> reseed_after): this solve starts from the measurement.
+  const quadruped_msgs::FootTargets m = targets(500.0, 0.01, 0.0);
+  pub_.publish(m);
+  ASSERT_TRUE(waitFor(m.header.stamp.toNSec(), 5.0));
+  expectReproduces(m);
+  const ros::WallTime diag_deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  int reported = -1;
+  while (ros::WallTime::now() < diag_deadline)
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      reported = reseeds_reported_;
+    }
+    if (reported >= 1)
+      break;
+    ros::WallDuration(0.05).sleep();
+  }
+  EXPECT_EQ(reported, 1);
 }
 }  // namespace
 
