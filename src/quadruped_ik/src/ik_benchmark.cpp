@@ -176,7 +176,7 @@ int main(int argc, char** argv)
         g.period, g.duty, g.step_height, g.vx, g.vy, g.dt, seq.size());
 
     std::vector<double> t_warm, t_cold, t_closed;
-    std::size_t unreached = 0, closed_failed = 0;
+    std::size_t unreached = 0, closed_failed = 0, unreached_expected = 0;
     double max_disagreement = 0.0, max_error = 0.0;
     std::vector<int> iterations;
     for (int pass = 0; pass < 5; ++pass)
@@ -215,6 +215,24 @@ int main(int argc, char** argv)
     print("KDL NR_JL, warm start", stats(t_warm), g.dt);
     print("KDL NR_JL, cold start", stats(t_cold), g.dt);
     print("closed form", stats(t_closed), g.dt);
+    // Failure path, per leg: a target far below (beyond the reach bound) and one on the hip pitch
+    // axis (inside the reach bound, closer than the folded knee allows: every restart runs).
+    const Eigen::Vector3d hip_axis = closed[0].rollOrigin() + Eigen::Vector3d(0.0, closed[0].lateralOffset(), 0.0);
+    const std::array<std::pair<const char*, Eigen::Vector3d>, 2> bad = {
+        {{"unreachable far, 1 leg", nominal[0] + Eigen::Vector3d(0.0, 0.0, -1.0)},
+         {"unreachable near hip, 1 leg", hip_axis}}};
+    for (const auto& b : bad)
+    {
+      std::vector<double> t_unreachable;
+      for (int i = 0; i < 1000; ++i)
+      {
+        Eigen::Vector3d q = q_nominal[0];
+        const auto t0 = Clock::now();
+        unreached_expected += !kin.inverse(0, b.second, q).reached;
+        t_unreachable.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+      }
+      print(b.first, stats(t_unreachable), g.dt);
+    }
     std::sort(iterations.begin(), iterations.end());
     std::printf("warm-start Newton iterations per cycle (4 legs): median %d, max %d\n",
                 iterations[iterations.size() / 2], iterations.back());
@@ -222,7 +240,7 @@ int main(int argc, char** argv)
         "unreached solves: %zu, closed-form failures: %zu, max IK error %.3g m, max |q_kdl - q_closed| "
         "%.3g rad\n",
         unreached, closed_failed, max_error, max_disagreement);
-    return unreached == 0 && closed_failed == 0 ? 0 : 1;
+    return unreached == 0 && closed_failed == 0 && unreached_expected == 2000 ? 0 : 1;
   }
   catch (const std::exception& e)
   {

@@ -8,7 +8,9 @@
 //    identity rotation (NR_JL's convergence test then sees only the position error) and a
 //    position-only velocity solver (3 rows of the KDL Jacobian, SVD with damping near the
 //    straight-knee singularity, step length bounded so clamping cannot throw the leg onto the
-//    other knee branch). KDL's own ChainIkSolverVel_wdls with a task-space weight could do the
+//    other knee branch; it also stops NR_JL once Newton stops making progress, which NR_JL
+//    itself never does, so an unreachable target costs a few iterations instead of all of them).
+//    KDL's own ChainIkSolverVel_wdls with a task-space weight could do the
 //    second part, but for chains with fewer than 6 joints it indexes a 6x6 block of a 6xN matrix
 //    (orocos_kinematics_dynamics issue #77), so it is not used.
 // 2. If NR_JL ends more than 10 x tolerance away (damped Newton converges only linearly near the
@@ -21,8 +23,9 @@
 //    projecting its answer onto them afterwards is not the nearest point.
 // 3. If still not within reach_tolerance: the distance has local minima against the limits (hip
 //    roll pinned on the wrong side, straight knee where the Jacobian loses the radial direction),
-//    so Newton restarts from fixed seeds spread over the joint box, then stage 2 from the best.
-//    This costs time only for targets the warm start does not reach (cold start, unreachable).
+//    so Newton restarts from the 4 of 21 fixed seeds spread over the joint box whose feet are
+//    closest to the target, then stage 2 from the best. This costs time only for targets the warm
+//    start does not reach (cold start, unreachable): ~60-70 us per unreachable leg here.
 // The best candidate is returned; reached only if it is within reach_tolerance.
 #include "quadruped_ik/leg_kinematics.h"
 
@@ -54,9 +57,14 @@ namespace
 constexpr double kSigmaDamped = 0.01;  // [m]
 constexpr double kLambdaMax = 0.01;    // [m] damping at a singular value of zero
 constexpr double kMaxStep = 0.5;       // [rad] longest joint step per Newton iteration
-constexpr double kMuStart = 1e-4;      // [m^2] initial Levenberg-Marquardt damping
-constexpr double kMuMin = 1e-12;       // [m^2]
-constexpr double kMuMax = 1e2;         // [m^2] above this no descent step exists: stationary point
+constexpr std::size_t kRestarts = 4;   // restart seeds tried (of 21), the closest first
+constexpr int kRestartIterations = 20;
+constexpr double kStallRatio = 0.9;  // a Newton step must cut the error by 10 % ...
+constexpr int kStallIterations = 3;  // ... at least once in this many, or Newton is stopped  // Newton iterations per
+                                     // restart: a good basin converges in fewer
+constexpr double kMuStart = 1e-4;    // [m^2] initial Levenberg-Marquardt damping
+constexpr double kMuMin = 1e-12;     // [m^2]
+constexpr double kMuMax = 1e2;       // [m^2] above this no descent step exists: stationary point
 
 void requireFinite(const Eigen::Vector3d& v, const char* what)
 {
@@ -112,6 +120,17 @@ public:
   }
   int CartToJnt(const KDL::JntArray& q, const KDL::Twist& v, KDL::JntArray& qdot) override
   {
+    // Stall detection: NR_JL has no progress test of its own and would spend all its iterations
+    // on an unreachable target. Failing here ends NR_JL with q_out at the current iterate, which
+    // the caller keeps and hands to the Levenberg-Marquardt stage.
+    const double err = v.vel.Norm();
+    if (calls == 0 || err < kStallRatio * best_error_)
+    {
+      best_error_ = err;
+      stalled_ = 0;
+    }
+    else if (++stalled_ >= kStallIterations)
+      return (error = kStalled);
     ++calls;
     if (jac_solver_.JntToJac(q, jac_) < 0)
       return (error = E_UNDEFINED);
@@ -143,11 +162,14 @@ public:
     jac_solver_.updateInternalDataStructures();
     jac_.resize(3);
   }
-  int calls = 0;  // Newton iterations of the last solve
+  int calls = 0;                         // Newton iterations of the last solve (reset by the caller)
+  static constexpr int kStalled = -200;  // error code: no progress, see CartToJnt
 
 private:
   KDL::ChainJntToJacSolver jac_solver_;
   KDL::Jacobian jac_;
+  double best_error_ = 0.0;
+  int stalled_ = 0;
 };
 
 struct Leg
@@ -163,6 +185,8 @@ struct Leg
       pos_fk(chain),
       pos_vel(chain),
       nr_jl(chain, q_min, q_max, pos_fk, pos_vel, static_cast<unsigned int>(o.max_iterations), o.tolerance),
+      restart_nr(chain, q_min, q_max, pos_fk, pos_vel,
+                 static_cast<unsigned int>(std::min(o.max_iterations, kRestartIterations)), o.tolerance),
       q_kdl(3),
       q_out(3),
       jac(3)
@@ -170,6 +194,7 @@ struct Leg
     q_min.data = lower;
     q_max.data = upper;
     nr_jl.setJointLimits(q_min, q_max);
+    restart_nr.setJointLimits(q_min, q_max);
     // Restart seeds: the middle of the joint box, its 8 quarter points, then 8 points near its
     // corners (straight knee with the hip pitch at a limit is a corner of the workspace).
     restart_seeds.push_back(0.5 * (lower + upper));
@@ -194,7 +219,8 @@ struct Leg
   PositionOnlyFk pos_fk;
   PositionOnlyVel pos_vel;
   KDL::ChainIkSolverPos_NR_JL nr_jl;
-  KDL::JntArray q_kdl, q_out;  // workspaces
+  KDL::ChainIkSolverPos_NR_JL restart_nr;  // same, fewer iterations
+  KDL::JntArray q_kdl, q_out;              // workspaces
   KDL::Jacobian jac;
   std::vector<Eigen::Vector3d> restart_seeds;
 
@@ -273,13 +299,15 @@ struct LegKinematics::Impl
         if (cn < cost)
         {
           accepted = true;
-          const bool tiny = (qn - q).norm() < 1e-14;
+          // Converged: the step or the relative decrease is negligible (for an unreachable target
+          // the residual stays finite and convergence is only linear, so "exact" never comes).
+          const bool tiny = (qn - q).norm() < 1e-10 || cost - cn < 1e-9 * cost;
           q = qn;
           e = en;
           cost = cn;
           mu = std::max(mu * 0.3, kMuMin);
           if (tiny)
-            mu = kMuMax * 10.0;  // converged to machine precision: stop
+            mu = kMuMax * 10.0;  // stop
           break;
         }
         mu *= 10.0;
@@ -290,16 +318,19 @@ struct LegKinematics::Impl
     return {q, std::sqrt(cost), it};
   }
 
-  Candidate newton(Leg& leg, const Eigen::Vector3d& target, const Eigen::Vector3d& seed) const
+  Candidate newton(Leg& leg, const Eigen::Vector3d& target, const Eigen::Vector3d& seed, bool restart = false) const
   {
     leg.q_kdl.data = seed;
     leg.pos_vel.calls = 0;
     const KDL::Frame goal(KDL::Vector(target.x(), target.y(), target.z()));
     // The return code only says whether the tolerance was met; the distance is measured below
     // either way, so an E_MAX_ITERATIONS_EXCEEDED result is still a usable candidate.
-    const int rc = leg.nr_jl.CartToJnt(leg.q_kdl, goal, leg.q_out);
+    const int rc = (restart ? leg.restart_nr : leg.nr_jl).CartToJnt(leg.q_kdl, goal, leg.q_out);
     Eigen::Vector3d q = leg.q_out.data;
-    if ((rc < 0 && rc != KDL::SolverI::E_MAX_ITERATIONS_EXCEEDED) || !q.allFinite())
+    const bool usable = rc >= 0 || rc == KDL::SolverI::E_MAX_ITERATIONS_EXCEEDED ||
+                        (rc == KDL::ChainIkSolverPos_NR_JL::E_IKSOLVERVEL_FAILED &&
+                         leg.pos_vel.getError() == PositionOnlyVel::kStalled);
+    if (!usable || !q.allFinite())
       q = seed;  // defensive: never hand out NaN
     q = leg.clamp(q);
     return {q, (target - leg.forward(q)).norm(), leg.pos_vel.calls};
@@ -422,12 +453,17 @@ IkResult LegKinematics::inverse(std::size_t leg, const Eigen::Vector3d& target, 
   {
     // The distance has local minima against the limits (e.g. hip roll pinned on the wrong side):
     // restart Newton from seeds spread over the joint box, then descend from the best one.
-    for (const Eigen::Vector3d& seed : l.restart_seeds)
-    {
-      consider(impl_->newton(l, target, seed));
-      if (best.error <= tol)
-        break;
-    }
+    // Ranked by how close their foot already is, only the best kRestarts seeds are tried: keeps
+    // the failure path (unreachable targets) within a fraction of a control cycle.
+    std::array<std::pair<double, std::size_t>, 32> ranked;
+    const std::size_t n = std::min(ranked.size(), l.restart_seeds.size());
+    for (std::size_t k = 0; k < n; ++k)
+      ranked[k] = {(l.forward(l.restart_seeds[k]) - target).squaredNorm(), k};
+    const std::size_t tries = std::min(n, kRestarts);
+    std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(tries),
+                      ranked.begin() + static_cast<std::ptrdiff_t>(n));
+    for (std::size_t k = 0; k < tries && best.error > tol; ++k)
+      consider(impl_->newton(l, target, l.restart_seeds[ranked[k].second], true));
     if (best.error > tol)
       consider(impl_->descend(l, target, best.q));
   }
