@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_ik)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_updater kdl_parser nodelet pluginlib quadruped_msgs roscpp
-                                        sensor_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater kdl_parser nodelet pluginlib
+                                        quadruped_msgs roscpp sensor_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
@@ -10,7 +10,7 @@ find_package(urdfdom REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS diagnostic_updater kdl_parser nodelet quadruped_msgs roscpp sensor_msgs
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater kdl_parser nodelet quadruped_msgs roscpp sensor_msgs
   DEPENDS EIGEN3 orocos_kdl urdfdom)
 
 set(warnings -Wall -Wextra -Werror)
