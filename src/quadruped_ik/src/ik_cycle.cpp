@@ -54,7 +54,7 @@ bool IkCycle::setMeasured(const std::vector<std::string>& names, const std::vect
 }
 
 IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::vector<Eigen::Vector3d>& targets,
-                             double t)
+                             double t, const std::string& frame_id)
 {
   ++counters_.cycles;
   IkCycleResult out;
@@ -67,6 +67,8 @@ IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::v
   };
   if (!std::isfinite(t))
     return reject("stamp is not finite");
+  if (!frame_id.empty() && frame_id != kin_.options().base_link)
+    return reject("foot targets in frame '" + frame_id + "', expected '" + kin_.options().base_link + "'");
   if (names.size() != kLegCount || targets.size() != kLegCount)
     return reject("expected 4 named foot targets, got " + std::to_string(names.size()) + " names and " +
                   std::to_string(targets.size()) + " positions");

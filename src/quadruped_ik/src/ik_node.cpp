@@ -49,7 +49,6 @@ IkNode::IkNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name)
   if (max_rate_ == 0.0)
     max_rate_ = std::numeric_limits<double>::infinity();
   require(max_rate_ >= min_rate_, "max_rate must be >= min_rate");
-  base_link_ = ik.base_link;
 
   std::string urdf;
   if (!nh_.getParam("robot_description", urdf) || urdf.empty())
@@ -93,15 +92,8 @@ void IkNode::onFootTargets(const quadruped_msgs::FootTargets::ConstPtr& msg)
   targets.reserve(msg->position.size());
   for (const auto& p : msg->position)
     targets.emplace_back(p.x, p.y, p.z);
-  std::vector<std::string> names = msg->name;
-  if (!msg->header.frame_id.empty() && msg->header.frame_id != base_link_)
-  {
-    // Targets in another frame cannot be used: make the core reject the cycle with a reason.
-    names.clear();
-    last_error_ = "foot targets in frame '" + msg->header.frame_id + "', expected '" + base_link_ + "'";
-  }
   const auto t0 = std::chrono::steady_clock::now();
-  const IkCycleResult r = cycle_->solve(names, targets, msg->header.stamp.toSec());
+  const IkCycleResult r = cycle_->solve(msg->name, targets, msg->header.stamp.toSec(), msg->header.frame_id);
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   solve_time_sum_ += dt;
   solve_time_max_ = std::max(solve_time_max_, dt);
@@ -109,8 +101,7 @@ void IkNode::onFootTargets(const quadruped_msgs::FootTargets::ConstPtr& msg)
   last_ok_ = r.ok;
   if (!r.ok)
   {
-    if (!names.empty() || msg->name.empty())
-      last_error_ = r.error;
+    last_error_ = r.error;
     ROS_WARN_THROTTLE(1.0, "ik_node: no /joint_commands for stamp %.6f: %s (%lu cycles failed so far)",
                       msg->header.stamp.toSec(), last_error_.c_str(),
                       static_cast<unsigned long>(cycle_->counters().failed));

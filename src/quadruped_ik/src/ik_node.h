@@ -33,7 +33,6 @@ private:
   ros::NodeHandle nh_, pnh_;
   std::mutex mutex_;  // nodelet managers may run callbacks concurrently
   std::unique_ptr<IkCycle> cycle_;
-  std::string base_link_;
   ros::Subscriber targets_sub_, joints_sub_;
   ros::Publisher commands_pub_;
   sensor_msgs::JointState command_;  // reused message (names fixed)

@@ -107,8 +107,12 @@ TEST_F(IkCycleTest, BadInputFailsTheCycleAndKeepsTheWarmStart)
   t[3].z() = -std::numeric_limits<double>::infinity();
   expectBad(names, t, "inf target");
   EXPECT_FALSE(cycle_.solve(names, targets, std::numeric_limits<double>::quiet_NaN()).ok);
-  EXPECT_EQ(cycle_.counters().failed, 7u);
-  EXPECT_EQ(cycle_.counters().published, 1u);
+  const IkCycleResult odom = cycle_.solve(names, targets, 1.001, "odom");
+  EXPECT_FALSE(odom.ok);
+  EXPECT_NE(odom.error.find("odom"), std::string::npos);
+  EXPECT_TRUE(cycle_.solve(names, targets, 1.0015, "base_link").ok);
+  EXPECT_EQ(cycle_.counters().failed, 8u);
+  EXPECT_EQ(cycle_.counters().published, 2u);
 
   // The next good cycle is still a warm start from the published solution.
   const IkCycleResult r = cycle_.solve(names, targets, 1.002);

@@ -60,11 +60,12 @@ public:
   // measurement if one of the 12 leg joints is missing or not finite, or the arrays differ in size.
   bool setMeasured(const std::vector<std::string>& names, const std::vector<double>& positions);
 
-  // Solve one cycle. `names` and `targets` (base_link, m) must hold each of fr, fl, br, bl exactly
-  // once, in any order; `t` [s] is the cycle's stamp. On success the solution becomes the next
-  // warm start; on failure the warm start stays the last published solution. Never throws for
-  // bad input: it is reported in the result.
-  IkCycleResult solve(const std::vector<std::string>& names, const std::vector<Eigen::Vector3d>& targets, double t);
+  // Solve one cycle. `names` and `targets` (m) must hold each of fr, fl, br, bl exactly once, in
+  // any order; `frame_id` must be empty or the chains' base link; `t` [s] is the cycle's stamp.
+  // On success the solution becomes the next warm start; on failure the warm start stays the last
+  // published solution. Never throws for bad input: it is reported in the result.
+  IkCycleResult solve(const std::vector<std::string>& names, const std::vector<Eigen::Vector3d>& targets, double t,
+                      const std::string& frame_id = std::string());
 
   const IkCycleCounters& counters() const
   {
