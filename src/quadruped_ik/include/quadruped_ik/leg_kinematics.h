@@ -27,7 +27,7 @@ struct IkOptions
 {
   std::string base_link = "base_link";
   std::string foot_suffix = "_foot";  // tip frame of leg L is L + foot_suffix
-  int max_iterations = 100;           // per solve
+  int max_iterations = 100;           // per solver stage (Newton, then descent) of one solve
   double tolerance = 1e-9;            // solver stop criterion (KDL "eps")
   double reach_tolerance = 1e-6;      // [m] a solution within this of the target counts as reached
 };
@@ -36,10 +36,11 @@ struct IkResult
 {
   bool reached = false;  // false: target out of reach or outside the joint limits; q is the nearest found
   double error = 0.0;    // [m] distance between FK(q) and the target
-  int iterations = 0;
+  int iterations = 0;    // Newton + descent iterations of this solve, restarts included
 };
 
 // Not thread-safe: forward() and inverse() reuse solver workspaces; use one instance per thread.
+// A leg index >= kLegCount throws std::out_of_range.
 class LegKinematics
 {
 public:
