@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -224,6 +225,26 @@ TEST_F(LegKinematicsTest, UnreachableTargetsGiveTheNearestReachablePoint)
       }
     }
   }
+}
+
+TEST_F(LegKinematicsTest, RandomTargetsAndSeedsNeverGiveNaNOrLeaveTheLimits)
+{
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> box(-0.5, 0.5), angle(-4.0, 4.0);
+  int reached = 0;
+  for (int i = 0; i < 2000; ++i)
+  {
+    const std::size_t leg = static_cast<std::size_t>(i) % kLegCount;
+    const Eigen::Vector3d target(box(rng), box(rng), box(rng));
+    Eigen::Vector3d q(angle(rng), angle(rng), angle(rng));
+    const IkResult r = kin_.inverse(leg, target, q);
+    ASSERT_TRUE(withinLimits(q, kin_.lowerLimits(leg), kin_.upperLimits(leg))) << q.transpose();
+    ASSERT_TRUE(std::isfinite(r.error));
+    EXPECT_NEAR(r.error, (kin_.forward(leg, q) - target).norm(), 1e-12);
+    EXPECT_EQ(r.reached, r.error <= kin_.options().reach_tolerance);
+    reached += r.reached;
+  }
+  EXPECT_GT(reached, 0);  // the box contains reachable targets too
 }
 
 TEST_F(LegKinematicsTest, NonFiniteInputIsRejected)
