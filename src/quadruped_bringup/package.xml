@@ -12,5 +12,13 @@
   <exec_depend>roslaunch</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>nav_msgs</test_depend>
+  <test_depend>quadruped_gait</test_depend>
+  <test_depend>quadruped_ik</test_depend>
+  <test_depend>quadruped_msgs</test_depend>
+  <test_depend>quadruped_sim</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>std_msgs</test_depend>
   <test_depend>python3-yaml</test_depend>
 </package>

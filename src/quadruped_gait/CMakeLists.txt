@@ -58,16 +58,8 @@ catkin_install_python(PROGRAMS scripts/demo_walk.py scripts/ground_truth_to_imu.
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
   catkin_add_gtest(test_gait_core test/main.cpp test/test_command_heading.cpp test/test_foot_trajectory.cpp
                    test/test_gait_controller.cpp test/test_phase_generator.cpp)
   target_compile_options(test_gait_core PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(test_gait_core ${PROJECT_NAME}_core)
-  add_rostest(test/gait_node.test)
-  add_rostest(test/gait_nodelet.test)
-  # Simulator trials (lockstep, fixed seed; sim + ik + gait), measured on /sim/ground_truth.
-  foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope stand_still turn_left_05
-          turn_right_05)
-    add_rostest(test/sim_${trial}.test)
-  endforeach()
 endif()

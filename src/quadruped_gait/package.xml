@@ -28,12 +28,7 @@
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>rospy</exec_depend>
 
-  <test_depend>diagnostic_msgs</test_depend>
-  <test_depend>quadruped_bringup</test_depend>
-  <test_depend>quadruped_sim</test_depend>
-  <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
-  <test_depend>std_msgs</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -23,7 +23,7 @@
     <param name="physics/seed" value="$(arg seed)"/>
     <rosparam command="load" ns="initial/joints" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <param name="terrain/type" value="csv" if="$(eval terrain == 'rough')"/>
-    <param name="terrain/csv_file" value="$(find quadruped_gait)/test/data/rough_slope.csv" if="$(eval terrain == 'rough')"/>
+    <param name="terrain/csv_file" value="$(find quadruped_bringup)/test/data/rough_slope.csv" if="$(eval terrain == 'rough')"/>
     <param name="terrain/resolution" value="0.02" if="$(eval terrain == 'rough')"/>
     <rosparam command="load" file="$(arg sim_overrides)" if="$(eval sim_overrides != '')"/>
   </node>
