@@ -13,4 +13,4 @@ if [ -n "${DISPLAY:-}" ]; then
 else
   echo "run: no DISPLAY, starting without rviz (set DISPLAY, or use xvfb-run, to see the robot)"
 fi
-exec roslaunch quadruped_description display.launch rviz:="$rviz" "$@"
+exec roslaunch quadruped_bringup sim.launch rviz:="$rviz" "$@"

@@ -9,6 +9,9 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>quadruped_sim</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <exec_depend>roslaunch</exec_depend>
 
   <test_depend>rostest</test_depend>

@@ -27,11 +27,14 @@
   <depend>std_srvs</depend>
   <depend>urdfdom</depend>
 
+  <!-- Benchmark launch file. The rostests also use quadruped_bringup (sim.yaml, sim.launch); it cannot be
+       declared here: quadruped_bringup exec-depends on this package and catkin_tools fails on the cycle. -->
+  <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rospy</exec_depend>
+
   <test_depend>kdl_parser</test_depend>
   <test_depend>orocos_kdl</test_depend>
-  <test_depend>quadruped_description</test_depend>
-  <test_depend>robot_state_publisher</test_depend>
-  <test_depend>rosgraph_msgs</test_depend>
-  <test_depend>rospy</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>tf2_ros</test_depend>
 </package>

@@ -1,7 +1,9 @@
 // Benchmark (not a test): cost of one simulator control step (3 physics substeps + servo, sensor,
 // human and fall models) against bare ODE substeps (collision + quickstep only) of the same model,
 // standing on flat ground and on bumps. Prints median and p99 and the real-time factor on one core.
-// Usage: sim_benchmark [urdf] [stance.yaml] [seconds of simulated time per case, default 20]
+// Usage: sim_benchmark URDF STANCE_YAML [seconds of simulated time per case, default 20], e.g.
+//   d=$(rospack find quadruped_description)
+//   rosrun quadruped_sim sim_benchmark $d/urdf/quadruped.urdf $d/config/nominal_stance.yaml
 #include "quadruped_sim/simulator.h"
 
 #include <algorithm>
@@ -100,8 +102,13 @@ void run(const char* label, const RobotModel& model, const TerrainConfig& tc, Si
 
 int main(int argc, char** argv)
 {
-  const std::string urdf = argc > 1 ? argv[1] : URDF_PATH;
-  const std::string stance = argc > 2 ? argv[2] : std::string(URDF_PATH) + "/../../config/nominal_stance.yaml";
+  if (argc < 3)
+  {
+    std::fprintf(stderr, "usage: sim_benchmark URDF STANCE_YAML [seconds]\n");
+    return 2;
+  }
+  const std::string urdf = argv[1];
+  const std::string stance = argv[2];
   const double seconds = argc > 3 ? std::stod(argv[3]) : 20.0;
   try
   {

@@ -1,0 +1,99 @@
+# quadruped_sim/sim_node parameters (loaded into the node's private namespace by sim.launch).
+# Initial joint angles come from quadruped_description/config/nominal_stance.yaml (~initial/joints).
+# Units SI, angles in rad.
+
+joint_names: [fr_hip_roll, fr_hip_pitch, fr_knee, fl_hip_roll, fl_hip_pitch, fl_knee,
+              br_hip_roll, br_hip_pitch, br_knee, bl_hip_roll, bl_hip_pitch, bl_knee]  # order of /joint_states
+
+# --- timing (DESIGN.md section 4) ---
+lockstep: true            # wait for the /joint_commands stamped like each /joint_states (only while a publisher exists)
+lockstep_timeout: 0.5     # [s, wall clock] give up waiting for a command (counted as a missed deadline)
+real_time_factor: 1.0     # sim seconds per wall second, upper bound in both modes; <= 0: as fast as possible
+world_frame: world        # frame_id of /sim/ground_truth
+base_frame: base_link     # child_frame_id of /sim/ground_truth
+
+physics:
+  control_period: 0.0033  # [s] one control cycle: /joint_states period (Table 1 dt)
+  substeps: 3             # ODE steps per control cycle (3 x 1.1 ms)
+  gravity: 9.80665        # [m/s^2]
+  iterations: 50          # ODE quickstep iterations (DESIGN.md section 7)
+  sor: 1.3                # quickstep successive over-relaxation factor [-]
+  erp: 0.2                # joint error reduction parameter [-]
+  cfm: 1.0e-9             # joint constraint force mixing [-]
+  seed: 1                 # dRandSetSeed and sensor noise seed: same seed, same trial
+
+contact:
+  mu: 1.0                 # Coulomb friction coefficient foot/ground [-] (dContactApprox1)
+  erp: 0.2                # contact error reduction parameter [-]
+  cfm: 1.0e-5             # contact constraint force mixing [-] (softness)
+  max_correcting_vel: 1.0 # [m/s] ODE contact max correcting velocity (Gazebo's 100 launches the robot)
+  surface_layer: 0.001    # [m] allowed penetration before contacts push back
+
+# --- XM430-W210-R position servos; torque and speed limits default to the URDF <limit> ---
+servo:
+  # [1/s] velocity command per rad of position error. Position P gain 800 gives PWM = 800/128 per pulse;
+  # full PWM (885) at 141.6 pulses = 0.217 rad, i.e. the no-load speed 8.06 rad/s at 0.217 rad: 8.06/0.217 = 37.
+  position_gain: 37.0
+  back_emf_damping: -1.0  # [N m s/rad] motor torque-speed slope (stall / no-load = 0.37); < 0: URDF <dynamics damping>; 0: rigid
+  max_torque: -1.0        # [N m] stall torque; < 0: URDF <limit effort> (3.0)
+  max_velocity: -1.0      # [rad/s] no-load speed; < 0: URDF <limit velocity> (8.06)
+  latency: 0.0033         # [s] command to motor (about one bus cycle)
+  position_resolution: 4096   # [steps/turn] quantisation of /joint_states position; 0: none
+  velocity_resolution: 0.02398 # [rad/s] /joint_states velocity unit (0.229 rpm); 0: none
+  velocity_feedforward: false  # add /joint_commands velocity[] to the servo's velocity command
+
+# --- MPU-9250 in imu_link (REP-145: /imu/data_raw has no orientation) ---
+imu:
+  frame: imu_link
+  gyro_noise_density: 1.745e-4     # [rad/s/sqrt(Hz)] 0.01 deg/s/sqrt(Hz)
+  accel_noise_density: 2.943e-3    # [m/s^2/sqrt(Hz)] 300 ug/sqrt(Hz)
+  gyro_bias_random_walk: 1.0e-5    # [rad/s^2/sqrt(Hz)] gyro bias drift
+  accel_bias_random_walk: 1.0e-4   # [m/s^3/sqrt(Hz)] accelerometer bias drift
+  gyro_bias_initial_std: 0.0       # [rad/s] zero-rate offset drawn at start (uncalibrated part: up to 0.087)
+  accel_bias_initial_std: 0.0      # [m/s^2] accelerometer offset drawn at start
+  filter_delay: 0.0039             # [s] DLPF group delay (92 Hz setting)
+  mag_field: [0.0, 3.0e-5, -3.5e-5] # [T] Earth field in world (ENU: east, north, up), mid-latitude Japan
+  mag_noise_std: 6.0e-7            # [T] magnetometer white noise per sample (AK8963: 0.6 uT/LSB)
+
+# --- one-axis load cell at the handle (HX711), force along +x of loadcell_link ---
+loadcell:
+  frame: loadcell_link
+  rate: 80.0              # [Hz] HX711 output data rate (80 or 10), sample-and-hold in between
+  noise_std: 0.05         # [N] white noise per sample
+
+# --- the worker's hand on the handle ---
+human:
+  mode: "off"             # off | constant | walker
+  constant_force: 10.0    # [N] push along loadcell_link +x (constant mode)
+  stiffness: 300.0        # [N/m] arm spring, hand point to handle (walker)
+  damping: 30.0           # [N s/m] arm damper (walker)
+  max_force: 80.0         # [N] the worker never pushes harder
+  profile: constant       # walker speed profile: constant | steps | ramp
+  start_time: 1.0         # [s] the walker starts walking
+  speed: 0.15             # [m/s] constant speed, or the final speed of the ramp
+  ramp_time: 5.0          # [s] duration of the ramp
+  step_times: []          # [s] steps profile: the speed changes to step_speeds[i] at step_times[i]
+  step_speeds: []         # [m/s]
+
+# --- ground ---
+terrain:
+  type: flat              # flat | slope | bumps | csv
+  slope_angle: 0.0        # [rad] slope: ground rises along world +x
+  size_x: 6.0             # [m] bumps: heightfield extent along x, centred on the origin
+  size_y: 6.0             # [m] bumps: extent along y
+  resolution: 0.02        # [m] heightfield sample spacing (bumps and csv)
+  amplitude: 0.02         # [m] bumps: heights uniform in [0, amplitude] on the bump lattice
+  wavelength: 0.3         # [m] bumps: lattice spacing (bump size)
+  seed: 1                 # bumps: random seed
+  csv_file: ""            # csv: heights [m], one row per y sample (first row at -y), columns along x
+
+# --- initial state (also restored by /sim/reset) ---
+initial:
+  x: 0.0                  # [m] base_link in world
+  y: 0.0                  # [m]
+  yaw: 0.0                # [rad]
+  height: 0.15            # [m] base_link above the highest ground point under the feet (h of Table 1)
+  drop: 0.0               # [m] released this much higher (drop tests)
+  fix_base: false         # weld base_link to the world (robot on a stand)
+
+fall_tilt: 1.0471975512   # [rad] tilt beyond which the robot counts as fallen (60 deg); trunk contact also counts
