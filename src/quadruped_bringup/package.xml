@@ -9,6 +9,8 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>quadruped_gait</exec_depend>
+  <exec_depend>quadruped_ik</exec_depend>
   <exec_depend>quadruped_sim</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
@@ -17,10 +19,7 @@
   <test_depend>rostest</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
   <test_depend>nav_msgs</test_depend>
-  <test_depend>quadruped_gait</test_depend>
-  <test_depend>quadruped_ik</test_depend>
   <test_depend>quadruped_msgs</test_depend>
-  <test_depend>quadruped_sim</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>std_msgs</test_depend>
   <test_depend>python3-yaml</test_depend>
