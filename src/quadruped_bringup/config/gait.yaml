@@ -39,6 +39,13 @@ heading_correction: true   # close the yaw loop with /imu/data (false: open loop
 heading_gain: 2.0          # K_theta [1/s], omega_d = omega_cmd + K_theta wrap(theta_ref - theta) [Table 1]
 imu_timeout: 0.2           # [s] /imu/data older than this: walk open loop (diagnostics say so)
 
+# Body attitude damping from /imu/data roll and pitch (not in the paper): the foot targets are tilted
+# against the deviation of the body attitude from its low-passed value, dz_i = gain (y_i e_roll - x_i e_pitch).
+attitude:
+  gain: 0.0                # [-] 1 cancels the measured deviation geometrically; 0: off
+  reference_time: 1.0      # [s] time constant of the reference attitude (a steady slope is kept)
+  max_offset: 0.015        # [m] limit of each foot's dz
+
 # --- command conditioning -----------------------------------------------------------------------
 cmd_timeout: 0.5           # [s] no /cmd_vel for this long: stop and return the feet to the nominal stance
 limits:

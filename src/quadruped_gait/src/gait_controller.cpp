@@ -70,6 +70,9 @@ void validateParams(const GaitParams& p)
   requirePositive(p.body_height_rate, "body_height_rate");
   requirePositive(p.max_dt, "max_dt");
   requireNonNegative(p.servo_lag_compensation, "servo_lag_compensation");
+  requireNonNegative(p.attitude_gain, "attitude_gain");
+  requirePositive(p.attitude_reference_time, "attitude_reference_time");
+  requireNonNegative(p.attitude_max_offset, "attitude_max_offset");
 }
 
 const char* modeName(Mode mode)
@@ -118,7 +121,20 @@ bool GaitController::setImuOrientation(double t, double qw, double qx, double qy
   {
     return false;
   }
-  return heading_.setYaw(t, yawFromQuaternion(qw / n, qx / n, qy / n, qz / n));
+  qw /= n;
+  qx /= n;
+  qy /= n;
+  qz /= n;
+  if (!heading_.setYaw(t, yawFromQuaternion(qw, qx, qy, qz)))
+  {
+    return false;
+  }
+  // Roll and pitch (z-y-x convention), for the attitude damping.
+  roll_ = std::atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy));
+  pitch_ = std::asin(std::clamp(2.0 * (qw * qy - qz * qx), -1.0, 1.0));
+  t_attitude_ = t;
+  have_attitude_ = true;
+  return true;
 }
 
 Eigen::Vector3d GaitController::nominalFoot(std::size_t leg) const
@@ -446,6 +462,22 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
   }
   odom_.update(dt, moving ? filter_.output().v : Eigen::Vector2d::Zero(), omega_d_, heading_.yaw(t));
 
+  // Attitude damping (only with a fresh IMU, while on the legs).
+  const bool attitude_fresh = have_attitude_ && heading_.imuFresh(t);
+  if (attitude_fresh && !have_attitude_ref_)
+  {
+    roll_ref_ = roll_;
+    pitch_ref_ = pitch_;
+    have_attitude_ref_ = true;
+  }
+  const bool damp = attitude_fresh && params_.attitude_gain > 0.0 &&
+                    (mode_ == Mode::kWalking || mode_ == Mode::kStopping || mode_ == Mode::kStanding);
+  if (attitude_fresh)
+  {
+    const double a = std::min(1.0, dt / params_.attitude_reference_time);
+    roll_ref_ += a * (roll_ - roll_ref_);
+    pitch_ref_ += a * (pitch_ - pitch_ref_);
+  }
   FootTargets out;
   const bool compensate = moving && params_.servo_lag_compensation > 0.0 && have_planned_prev_ && dt > 0.0;
   for (std::size_t i = 0; i < kLegs; ++i)
@@ -456,6 +488,15 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
       out.position[i] += params_.servo_lag_compensation * (legs_[i].p - planned_prev_[i]) / dt;
     }
     planned_prev_[i] = legs_[i].p;
+    attitude_dz_[i] = 0.0;
+    if (damp)
+    {
+      const Eigen::Vector3d& p = legs_[i].p;
+      attitude_dz_[i] =
+          std::clamp(params_.attitude_gain * (p.y() * wrapAngle(roll_ - roll_ref_) - p.x() * (pitch_ - pitch_ref_)),
+                     -params_.attitude_max_offset, params_.attitude_max_offset);
+      out.position[i].z() += attitude_dz_[i];
+    }
     out.in_stance[i] = legs_[i].in_stance;
     out.phase[i] = phase_.legPhase(i);
   }

@@ -139,6 +139,9 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.servo_lag_compensation = required<double>(pnh, "servo_lag_compensation");
   p.touchdown_at_liftoff_height = required<bool>(pnh, "touchdown_at_liftoff_height");
   p.liftoff_from_measured = required<bool>(pnh, "liftoff_from_measured");
+  p.attitude_gain = required<double>(pnh, "attitude/gain");
+  p.attitude_reference_time = required<double>(pnh, "attitude/reference_time");
+  p.attitude_max_offset = required<double>(pnh, "attitude/max_offset");
 
   // Nominal stance x, y: FK of the nominal joint angles (quadruped_description/config/nominal_stance.yaml).
   for (std::size_t i = 0; i < kLegs; ++i)

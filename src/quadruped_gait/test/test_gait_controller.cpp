@@ -422,3 +422,35 @@ TEST(GaitController, LiftOffFromMeasuredOrFromLastTarget)
     }
   }
 }
+
+TEST(GaitController, AttitudeDampingTiltsFeetAgainstTheDeviation)
+{
+  GaitParams p = test::params();
+  p.attitude_gain = 1.0;
+  p.attitude_reference_time = 100.0;  // reference stays at the start attitude here
+  p.attitude_max_offset = 0.02;
+  Loop l(p);
+  l.imu_yaw = 0.0;
+  l.standUp();
+  FootTargets f = l.step();
+  EXPECT_TRUE(allAtNominal(l.gait, f));  // level: no offset
+  // Body pitched nose-down by 0.05 rad (positive pitch about y): front feet extend, rear feet retract.
+  l.imu_yaw.reset();
+  const double pitch = 0.05;
+  l.gait.setImuOrientation(l.t + kDt, std::cos(pitch / 2), 0.0, std::sin(pitch / 2), 0.0);
+  f = l.step();
+  EXPECT_NEAR(l.gait.attitudeOffsets()[0], -0.09 * pitch, 1e-4);  // fr
+  EXPECT_NEAR(l.gait.attitudeOffsets()[2], 0.09 * pitch, 1e-4);   // br
+  EXPECT_LT(f.position[0].z(), -0.14);
+  EXPECT_GT(f.position[2].z(), -0.14);
+  // Rolled left side up (positive roll): left feet retract, right feet extend.
+  const double roll = 0.05;
+  l.gait.setImuOrientation(l.t + kDt, std::cos(roll / 2), std::sin(roll / 2), 0.0, 0.0);
+  l.step();
+  EXPECT_NEAR(l.gait.attitudeOffsets()[1], 0.09 * roll, 1e-4);   // fl
+  EXPECT_NEAR(l.gait.attitudeOffsets()[0], -0.09 * roll, 1e-4);  // fr
+  // Clamped.
+  l.gait.setImuOrientation(l.t + kDt, std::cos(0.4), std::sin(0.4), 0.0, 0.0);
+  l.step();
+  EXPECT_NEAR(l.gait.attitudeOffsets()[1], 0.02, 1e-12);
+}

@@ -52,6 +52,12 @@ struct GaitParams
   // Lift-off point p0 of a swing: true = FK of the measured joints (paper section 3.2), false = the
   // last commanded target (continuous command; the measured foot lags the command by the servo lag).
   bool liftoff_from_measured = true;
+  // Body attitude damping from the IMU roll/pitch: the foot targets are tilted against the deviation of
+  // the body attitude from its low-passed value (so a steady slope is kept, the sway of a diagonal
+  // stance is not): dz_i = gain (y_i e_roll - x_i e_pitch), clamped to max_offset. gain 0: off.
+  double attitude_gain = 0.0;            // [-] 1 = cancel the measured deviation geometrically
+  double attitude_reference_time = 1.0;  // [s] time constant of the reference (terrain) attitude
+  double attitude_max_offset = 0.0;      // [m] limit of dz_i
 };
 // Throws std::invalid_argument naming the bad parameter.
 void validateParams(const GaitParams& params);
@@ -163,6 +169,11 @@ public:
   Eigen::Vector3d sitFoot(std::size_t leg) const;
   // Swing path of a leg in swing (for visualisation); nullopt in stance.
   std::optional<SwingPlan> swingPlan(std::size_t leg) const;
+  // Attitude damping offsets dz_i [m] of the last cycle.
+  const std::array<double, kLegs>& attitudeOffsets() const
+  {
+    return attitude_dz_;
+  }
   const std::optional<FootTargets>& lastTargets() const
   {
     return targets_;
@@ -192,7 +203,16 @@ private:
   std::array<Leg, kLegs> legs_{};
   std::array<Eigen::Vector3d, kLegs> interp_from_{};
   std::array<Eigen::Vector3d, kLegs> planned_prev_{};
+  // Roll and pitch from the IMU [rad], their time, and the low-passed reference.
+  double roll_ = 0.0;
+  double pitch_ = 0.0;
+  double t_attitude_ = 0.0;
+  bool have_attitude_ = false;
+  double roll_ref_ = 0.0;
+  double pitch_ref_ = 0.0;
+  bool have_attitude_ref_ = false;
   bool have_planned_prev_ = false;
+  std::array<double, kLegs> attitude_dz_{};
   Mode mode_ = Mode::kWaiting;
   double t_prev_ = 0.0;
   double t_mode_ = 0.0;
