@@ -13,8 +13,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/gait_node.test)
   add_rostest(test/gait_nodelet.test)
   # Simulator walking trials (lockstep, fixed seed; sim + ik + gait), measured on /sim/ground_truth.
-  foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope stand_still turn_left_05
-          turn_right_05)
+  foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope rough_slope_long_stance
+          stand_still turn_left_05 turn_right_05)
     add_rostest(test/sim_${trial}.test)
   endforeach()
 endif()

@@ -10,6 +10,9 @@ gaits:
   trot:                    # diagonal pairs alternate [Table 1]
     offsets: {fr: 0.0, fl: 0.5, br: 0.5, bl: 0.0}
     duty_factor: 0.6       # beta [Table 1]
+  trot_long_stance:        # trot with more four-foot support (not Table 1): in the simulator it tracks
+    offsets: {fr: 0.0, fl: 0.5, br: 0.5, bl: 0.0}   # speed better and handles the rough slope
+    duty_factor: 0.7
   walk:                    # crawl, one leg at a time (three feet down), lateral sequence bl, fl, br, fr
     offsets: {fr: 0.0, fl: 0.5, br: 0.25, bl: 0.75}
     duty_factor: 0.75

@@ -10,6 +10,7 @@
   <arg name="speed_tol" default="0.15"/>
   <arg name="terrain" default="flat" doc="flat or rough (1 cm bumps on a 5 degree slope, test/data/rough_slope.csv)"/>
   <arg name="seed" default="1"/>
+  <arg name="gait" default="trot" doc="gait preset"/>
   <arg name="time_limit" default="600.0"/>
   <arg name="gait_overrides" default="" doc="optional YAML of gait parameters over gait.yaml"/>
   <arg name="sim_overrides" default="" doc="optional YAML of sim_node parameters over sim.yaml"/>
@@ -18,6 +19,7 @@
     <arg name="real_time_factor" value="0.0"/>
     <arg name="lockstep" value="true"/>
     <arg name="gait_overrides" value="$(arg gait_overrides)"/>
+    <arg name="gait" value="$(arg gait)"/>
   </include>
   <!-- Declared after the include, so these override sim.yaml. -->
   <param name="sim_node/physics/seed" value="$(arg seed)"/>
