@@ -11,6 +11,11 @@
 #include <string>
 #include <vector>
 
+namespace KDL
+{
+class Chain;
+}
+
 namespace quadruped_ik
 {
 // Leg order used everywhere in the stack (DESIGN.md section 2).
@@ -22,18 +27,20 @@ struct IkOptions
 {
   std::string base_link = "base_link";
   std::string foot_suffix = "_foot";  // tip frame of leg L is L + foot_suffix
-  int max_iterations = 100;           // per solve
+  int max_iterations = 100;           // per solver stage (Newton, then descent) of one solve
   double tolerance = 1e-9;            // solver stop criterion (KDL "eps")
   double reach_tolerance = 1e-6;      // [m] a solution within this of the target counts as reached
 };
 
 struct IkResult
 {
-  bool reached = false;   // false: target out of reach or outside the joint limits; q is the nearest found
-  double error = 0.0;     // [m] distance between FK(q) and the target
-  int iterations = 0;
+  bool reached = false;  // false: target out of reach or outside the joint limits; q is the nearest found
+  double error = 0.0;    // [m] distance between FK(q) and the target
+  int iterations = 0;    // Newton + descent iterations of this solve, restarts included
 };
 
+// Not thread-safe: forward() and inverse() reuse solver workspaces; use one instance per thread.
+// A leg index >= kLegCount throws std::out_of_range.
 class LegKinematics
 {
 public:
@@ -57,6 +64,15 @@ public:
   // Never produces NaN: an unreachable target leaves the nearest reachable solution found and
   // reached = false. Throws std::invalid_argument on NaN/inf in target or seed (q is left unchanged).
   IkResult inverse(std::size_t leg, const Eigen::Vector3d& target, Eigen::Vector3d& q) const;
+
+  // --- additions beyond the agreed API ---
+  // Index of leg `name` in kLegNames; throws std::invalid_argument for an unknown name.
+  static std::size_t legIndex(const std::string& name);
+  // The KDL chain base_link -> <leg>_foot (e.g. for the closed-form cross-check).
+  const KDL::Chain& chain(std::size_t leg) const;
+  // Midpoint of the joint limits: a seed on the knee branch the limits allow.
+  Eigen::Vector3d midRange(std::size_t leg) const;
+  const IkOptions& options() const;
 
 private:
   struct Impl;
