@@ -4,7 +4,7 @@
        real-time factor from the simulator's diagnostics. -->
   <arg name="echo" default="true" doc="run the echo controller (lockstep round trip through ROS)"/>
   <arg name="seconds" default="20" doc="wall seconds to measure"/>
-  <arg name="config" doc="sim parameters: config:=$(rospack find quadruped_bringup)/config/sim.yaml"/>
+  <arg name="config" doc="sim parameters: quadruped_bringup config/sim.yaml"/>
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find quadruped_description)/urdf/quadruped.urdf"/>
   <node name="sim_node" pkg="quadruped_sim" type="sim_node" output="screen">

@@ -6,6 +6,8 @@
 //   rosrun quadruped_sim sim_benchmark $d/urdf/quadruped.urdf $d/config/nominal_stance.yaml
 #include "quadruped_sim/simulator.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -66,6 +68,14 @@ Stats stats(std::vector<double> v)
 
 using Clock = std::chrono::steady_clock;
 
+// CPU time of this thread [s]: on a shared machine the wall clock also counts other processes.
+double threadCpu()
+{
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 void run(const char* label, const RobotModel& model, const TerrainConfig& tc, SimConfig cfg, double seconds)
 {
   Simulator sim(model, Terrain(tc), cfg);
@@ -75,6 +85,7 @@ void run(const char* label, const RobotModel& model, const TerrainConfig& tc, Si
   std::vector<double> full(steps), bare(steps * cfg.physics.substeps);
   const std::vector<double> hold = sim.targets();
   const auto t0 = Clock::now();
+  const double c0 = threadCpu();
   for (int k = 0; k < steps; ++k)
   {
     const auto a = Clock::now();
@@ -83,20 +94,31 @@ void run(const char* label, const RobotModel& model, const TerrainConfig& tc, Si
     full[k] = std::chrono::duration<double, std::micro>(Clock::now() - a).count();
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  for (std::size_t k = 0; k < bare.size(); ++k)
+  const double cpu = threadCpu() - c0;
+  // Bare ODE substeps from the same settled state: short bursts (0.1 s, in which the servo rows left
+  // at their last command barely move the robot), re-settling with full steps in between.
+  for (std::size_t k = 0; k < bare.size();)
   {
-    const auto a = Clock::now();
-    sim.stepPhysicsOnly();
-    bare[k] = std::chrono::duration<double, std::micro>(Clock::now() - a).count();
+    for (int j = 0; j < 30; ++j)
+    {
+      sim.setCommand(hold);
+      sim.step();
+    }
+    for (int j = 0; j < 90 && k < bare.size(); ++j, ++k)
+    {
+      const auto a = Clock::now();
+      sim.stepPhysicsOnly();
+      bare[k] = std::chrono::duration<double, std::micro>(Clock::now() - a).count();
+    }
   }
   const Stats f = stats(full);
   const Stats b = stats(bare);
   const double dt_us = 1e-3 * cfg.physics.control_period_ns;
   std::printf(
       "%-34s control step %7.1f us median %7.1f us p99 | per substep %6.1f us vs bare ODE %6.1f us "
-      "median (p99 %6.1f) | RTF %5.1f (median-based %5.1f)\n",
+      "median (p99 %6.1f) | RTF wall %5.1f, median-based %5.1f, thread CPU time %5.1f\n",
       label, f.median, f.p99, f.median / cfg.physics.substeps, b.median, b.p99, steps * 1e-6 * dt_us / wall,
-      dt_us / f.median);
+      dt_us / f.median, steps * 1e-6 * dt_us / cpu);
 }
 }  // namespace
 
