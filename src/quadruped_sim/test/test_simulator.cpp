@@ -478,3 +478,23 @@ TEST(Disturbance, YawTorqueTurnsCounterClockwise)
   const Eigen::Matrix3d r = sim.groundTruth().pose.linear();
   EXPECT_GT(std::atan2(r(1, 0), r(0, 0)), 0.005);
 }
+
+// /joint_states effort is the motor torque: at rest it equals the servo law b Kp (goal - q) of the
+// implicit motor row, and the stance knees carry a few tenths of N m.
+TEST(Servo, EffortIsTheMotorTorque)
+{
+  const SimConfig c = standingConfig(model());
+  Simulator sim(model(), Terrain(TerrainConfig()), c);
+  const std::vector<double> cmd = stance(model());
+  for (int k = 0; k < 600; ++k)
+  {
+    sim.setCommand(cmd);
+    sim.step();
+  }
+  for (std::size_t j = 0; j < sim.jointCount(); ++j)
+  {
+    const double law = model().joints()[j].damping * c.servo.position_gain * (cmd[j] - sim.trueJointPositions()[j]);
+    EXPECT_NEAR(sim.jointEfforts()[j], law, 0.02) << model().joints()[j].name;
+  }
+  EXPECT_GT(std::abs(sim.jointEfforts()[model().jointIndex("fr_knee")]), 0.2);
+}
