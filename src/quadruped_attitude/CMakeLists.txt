@@ -14,7 +14,7 @@ catkin_package(
 set(WARNINGS -Wall -Wextra -Werror)
 
 # ROS-free core: filter, MPU-9250 driver, calibration.
-add_library(${PROJECT_NAME} src/attitude_filter.cpp)
+add_library(${PROJECT_NAME} src/attitude_filter.cpp src/calibration.cpp src/linux_i2c.cpp src/mpu9250.cpp)
 target_compile_features(${PROJECT_NAME} PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME} PRIVATE ${WARNINGS})
 target_include_directories(${PROJECT_NAME} PUBLIC include)
@@ -28,4 +28,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_attitude_filter test/test_attitude_filter.cpp)
   target_compile_options(test_attitude_filter PRIVATE ${WARNINGS})
   target_link_libraries(test_attitude_filter ${PROJECT_NAME})
+  catkin_add_gtest(test_mpu9250 test/test_mpu9250.cpp)
+  target_compile_options(test_mpu9250 PRIVATE ${WARNINGS})
+  target_link_libraries(test_mpu9250 ${PROJECT_NAME})
 endif()
