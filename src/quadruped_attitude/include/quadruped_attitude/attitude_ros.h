@@ -1,0 +1,56 @@
+// ROS wrapper of AttitudeFilter, shared by attitude_node and the nodelet: /imu/data_raw (+ /imu/mag)
+// in, /imu/data out, diagnostics.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/MagneticField.h>
+
+#include <memory>
+#include <mutex>
+
+#include "quadruped_attitude/attitude_filter.h"
+
+namespace quadruped_attitude
+{
+// Reads the filter parameters (private namespace, names as in AttitudeFilterParams) and validates
+// them; throws std::invalid_argument.
+AttitudeFilterParams loadFilterParams(const ros::NodeHandle& pnh);
+
+class AttitudeRos
+{
+public:
+  // nh: topics; pnh: parameters. Throws std::invalid_argument on bad parameters.
+  AttitudeRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+private:
+  void imuCallback(const sensor_msgs::Imu::ConstPtr& msg);
+  void magCallback(const sensor_msgs::MagneticField::ConstPtr& msg);
+  void timerCallback(const ros::TimerEvent&);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  std::mutex mutex_;
+  std::unique_ptr<AttitudeFilter> filter_;
+  ros::Subscriber imu_sub_;
+  ros::Subscriber mag_sub_;
+  ros::Timer timer_;
+  diagnostic_updater::Updater updater_;
+  std::unique_ptr<diagnostic_updater::TopicDiagnostic> pub_diag_;
+  double min_freq_ = 0.0;
+  double max_freq_ = 0.0;
+  ros::Publisher pub_;
+  double stale_timeout_ = 1.0;  // [s]
+  ros::WallTime start_wall_;
+  ros::WallTime last_imu_wall_;
+  ros::WallTime last_mag_wall_;
+  bool have_imu_ = false;
+  bool have_mag_ = false;
+  unsigned long published_ = 0;
+  std::string frame_id_;
+};
+
+}  // namespace quadruped_attitude

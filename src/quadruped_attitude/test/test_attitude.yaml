@@ -1,0 +1,4 @@
+# Test parameters: the package defaults except what the test needs.
+use_mag: false      # [-] the rostest feeds no magnetometer
+expected_rate: 200  # [Hz] rate the test publishes at
+stale_timeout: 1.0  # [s]
