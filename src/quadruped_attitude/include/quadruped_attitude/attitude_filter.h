@@ -32,7 +32,7 @@ struct AttitudeFilterParams
   double initial_tilt_sigma = 0.05;       // [rad] roll/pitch sigma after the accelerometer start
   double initial_yaw_sigma = 0.01;        // [rad] yaw sigma at start without magnetometer (yaw := 0)
   double initial_yaw_sigma_mag = 0.2;     // [rad] yaw sigma at start from the magnetometer
-  double initial_bias_sigma = 0.02;       // [rad/s] bias sigma when it cannot be taken from a still start
+  double initial_bias_sigma = 0.05;       // [rad/s] bias sigma when it cannot be taken from a still start
   double init_duration = 0.5;             // [s] samples averaged for the start
   double max_initial_bias = 0.2;          // [rad/s] a larger mean rate at start is motion, not bias
   double max_dt = 0.1;                    // [s] longer gaps are not integrated (covariance inflated)
