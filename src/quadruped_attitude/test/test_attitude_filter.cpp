@@ -228,6 +228,27 @@ TEST(AttitudeFilter, SlowTurnIsNotLearnedAsBias)
   }
 }
 
+// The simulator's (and an uncalibrated chip's) zero-rate offset reaches 5 deg/s. Started while
+// turning (no still start window), the filter still learns it at the first rest.
+TEST(AttitudeFilter, LargeUncalibratedBiasLearnedAtFirstRest)
+{
+  ImuNoise noise;
+  noise.initial_bias = Eigen::Vector3d(0.08, -0.06, 0.087);  // ~5 deg/s
+  AttitudeFilter f;
+  SyntheticImu imu(kRate, noise, 17, Eigen::Quaterniond::Identity());
+  run(f, imu, 3.0, Eigen::Vector3d(0.0, 0.0, 0.3));
+  ASSERT_TRUE(f.initialised());
+  EXPECT_LT(f.gyroBias().norm(), 1e-9);  // not still at start: bias unknown
+  run(f, imu, 20.0, Eigen::Vector3d::Zero());
+  EXPECT_LT((f.gyroBias() - imu.bias()).norm(), 0.01 * kDeg);
+  EXPECT_LT(tiltError(f, imu), 0.2 * kDeg);
+  // Still at start: taken from the start window directly.
+  AttitudeFilter g;
+  SyntheticImu imu2(kRate, noise, 18, Eigen::Quaterniond::Identity());
+  run(g, imu2, 1.0, Eigen::Vector3d::Zero());
+  EXPECT_LT((g.gyroBias() - imu2.bias()).norm(), 0.05 * kDeg);
+}
+
 // Negative control: a rest detector on variance alone (rate gate opened) learns the steady turn as
 // bias, as the paper's RTIMULib does; the same scenario then fails by far. Shows the test can fail.
 TEST(AttitudeFilter, VarianceOnlyRestDetectionLearnsTheTurn)
