@@ -17,6 +17,7 @@
   <depend>sensor_msgs</depend>
 
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>quadruped_bringup</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>

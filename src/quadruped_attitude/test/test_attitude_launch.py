@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest of quadruped_bringup/launch/attitude.launch: both nodes start with the bringup YAML
+"""rostest of launch/attitude.launch: both nodes start with the bringup YAML
 (parameters valid), /imu/data flows with the orientation filled, diagnostics OK."""
 import threading
 import unittest
