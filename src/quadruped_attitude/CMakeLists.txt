@@ -1,13 +1,16 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_attitude)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater nodelet pluginlib roscpp sensor_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater dynamic_reconfigure nodelet pluginlib roscpp
+                                        sensor_msgs)
 find_package(Eigen3 REQUIRED)
+
+generate_dynamic_reconfigure_options(cfg/AttitudeFilter.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME} ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater nodelet pluginlib roscpp sensor_msgs
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater dynamic_reconfigure nodelet pluginlib roscpp sensor_msgs
   DEPENDS EIGEN3
 )
 
@@ -25,19 +28,22 @@ target_compile_options(${PROJECT_NAME} PRIVATE ${WARNINGS})
 add_library(${PROJECT_NAME}_ros src/attitude_ros.cpp src/mpu9250_ros.cpp)
 target_compile_options(${PROJECT_NAME}_ros PRIVATE ${WARNINGS})
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME} ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 add_library(${PROJECT_NAME}_nodelet src/attitude_nodelet.cpp)
 target_compile_options(${PROJECT_NAME}_nodelet PRIVATE ${WARNINGS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_gencfg)
 
 add_executable(attitude_node src/attitude_node.cpp)
 target_compile_options(attitude_node PRIVATE ${WARNINGS})
 target_link_libraries(attitude_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+add_dependencies(attitude_node ${PROJECT_NAME}_gencfg)
 
 add_executable(mpu9250_node src/mpu9250_node.cpp)
 target_compile_options(mpu9250_node PRIVATE ${WARNINGS})
 target_link_libraries(mpu9250_node ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+add_dependencies(mpu9250_node ${PROJECT_NAME}_gencfg)
 
 # Benchmark (a program that prints figures; not run by the tests).
 add_executable(benchmark_attitude_filter benchmark/benchmark_filter.cpp)

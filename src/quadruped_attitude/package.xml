@@ -10,6 +10,7 @@
 
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>

@@ -161,6 +161,17 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterParams& params) : params_(par
   status_.resets = 0;
 }
 
+void AttitudeFilter::setParams(const AttitudeFilterParams& params)
+{
+  validate(params);
+  if (params.use_mag != params_.use_mag || params.mag_reference_norm != params_.mag_reference_norm ||
+      params.mag_reference_dip != params_.mag_reference_dip)
+  {
+    throw std::invalid_argument("AttitudeFilter::setParams: use_mag and the magnetometer reference need a restart");
+  }
+  params_ = params;
+}
+
 void AttitudeFilter::reset()
 {
   q_ = Eigen::Quaterniond::Identity();

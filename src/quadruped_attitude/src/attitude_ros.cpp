@@ -74,10 +74,64 @@ AttitudeRos::AttitudeRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   {
     mag_sub_ = nh_.subscribe("imu/mag", 50, &AttitudeRos::magCallback, this, ros::TransportHints().tcpNoDelay());
   }
+  // Live tuning: seed the server with the loaded values, then listen.
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<AttitudeFilterConfig>>(reconfigure_mutex_, pnh_);
+  {
+    const AttitudeFilterParams& p = filter_->params();
+    AttitudeFilterConfig c;
+    c.gyro_noise_density = p.gyro_noise_density;
+    c.gyro_bias_random_walk = p.gyro_bias_random_walk;
+    c.accel_noise_sigma = p.accel_noise_sigma;
+    c.accel_adaptive_gain = p.accel_adaptive_gain;
+    c.accel_reject_threshold = p.accel_reject_threshold;
+    c.rest_gyro_variance = p.rest_gyro_variance;
+    c.rest_accel_variance = p.rest_accel_variance;
+    c.rest_gyro_rate = p.rest_gyro_rate;
+    c.rest_accel_deviation = p.rest_accel_deviation;
+    c.mag_yaw_sigma = p.mag_yaw_sigma;
+    c.magnetic_declination = p.magnetic_declination;
+    c.mag_norm_tolerance = p.mag_norm_tolerance;
+    c.mag_dip_tolerance = p.mag_dip_tolerance;
+    c.mag_innovation_gate = p.mag_innovation_gate;
+    c.mag_reject_timeout = p.mag_reject_timeout;
+    reconfigure_server_->updateConfig(c);
+  }
+  reconfigure_server_->setCallback([this](AttitudeFilterConfig& c, uint32_t level) {
+    reconfigure(c, level);
+  });
   start_wall_ = ros::WallTime::now();
   timer_ = nh_.createTimer(ros::Duration(1.0), &AttitudeRos::timerCallback, this);
   ROS_INFO("attitude filter: use_mag %s, waiting for %s", filter_->params().use_mag ? "true" : "false",
            imu_sub_.getTopic().c_str());
+}
+
+void AttitudeRos::reconfigure(AttitudeFilterConfig& c, uint32_t)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  AttitudeFilterParams p = filter_->params();
+  p.gyro_noise_density = c.gyro_noise_density;
+  p.gyro_bias_random_walk = c.gyro_bias_random_walk;
+  p.accel_noise_sigma = c.accel_noise_sigma;
+  p.accel_adaptive_gain = c.accel_adaptive_gain;
+  p.accel_reject_threshold = c.accel_reject_threshold;
+  p.rest_gyro_variance = c.rest_gyro_variance;
+  p.rest_accel_variance = c.rest_accel_variance;
+  p.rest_gyro_rate = c.rest_gyro_rate;
+  p.rest_accel_deviation = c.rest_accel_deviation;
+  p.mag_yaw_sigma = c.mag_yaw_sigma;
+  p.magnetic_declination = c.magnetic_declination;
+  p.mag_norm_tolerance = c.mag_norm_tolerance;
+  p.mag_dip_tolerance = c.mag_dip_tolerance;
+  p.mag_innovation_gate = c.mag_innovation_gate;
+  p.mag_reject_timeout = c.mag_reject_timeout;
+  try
+  {
+    filter_->setParams(p);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    ROS_ERROR("attitude filter: reconfigure rejected: %s", e.what());
+  }
 }
 
 void AttitudeRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)

@@ -447,6 +447,26 @@ TEST(AttitudeFilter, InvalidParametersThrow)
                std::invalid_argument);
 }
 
+TEST(AttitudeFilter, SetParamsKeepsStateAndValidates)
+{
+  AttitudeFilter f;
+  SyntheticImu imu(kRate, ImuNoise(), 101, quaternionFromRpy(0.1, 0.0, 0.0));
+  run(f, imu, 2.0, Eigen::Vector3d(0.0, 0.0, 0.1));
+  const Eigen::Quaterniond q = f.orientation();
+  AttitudeFilterParams p = f.params();
+  p.accel_noise_sigma = 1.0;
+  f.setParams(p);
+  EXPECT_TRUE(f.orientation().coeffs().isApprox(q.coeffs()));
+  EXPECT_EQ(f.params().accel_noise_sigma, 1.0);
+  p.accel_noise_sigma = -1.0;
+  EXPECT_THROW(f.setParams(p), std::invalid_argument);
+  EXPECT_EQ(f.params().accel_noise_sigma, 1.0);
+  p.accel_noise_sigma = 1.0;
+  p.use_mag = true;
+  EXPECT_THROW(f.setParams(p), std::invalid_argument);
+  EXPECT_FALSE(f.params().use_mag);
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);

@@ -6,6 +6,7 @@ import unittest
 
 import rospy
 import rostest
+from dynamic_reconfigure.client import Client
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import Imu
 
@@ -128,6 +129,16 @@ class AttitudeNodeTest(unittest.TestCase):
         self.assertTrue(self.wait_for(
             lambda: any(v.key.startswith('resets') and v.value == '1' for s in self.diag[-3:] for v in s.values),
             5.0), 'diagnostics do not count the reset')
+
+        # 6. dynamic_reconfigure: seeded with the loaded value, live update accepted.
+        client = Client('/attitude_node', timeout=10.0)
+        self.assertAlmostEqual(client.get_configuration(timeout=10.0)['accel_noise_sigma'], 0.4)
+        r = client.update_configuration({'accel_noise_sigma': 1.0})
+        self.assertAlmostEqual(r['accel_noise_sigma'], 1.0)
+        self.feed(0.5, (0.0, G * math.sin(roll), G * math.cos(roll)))
+        rospy.sleep(0.3)
+        with self.lock:
+            self.assertAlmostEqual(rpy(self.out[-1].orientation)[0], roll, delta=0.01)  # state kept
 
 
 if __name__ == '__main__':

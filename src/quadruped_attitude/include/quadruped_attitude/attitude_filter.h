@@ -99,6 +99,9 @@ public:
 
   // Start over: the next samples initialise the filter again.
   void reset();
+  // Change the parameters and keep the state (live tuning). Throws std::invalid_argument and keeps
+  // the old parameters if the new ones are invalid or change use_mag or the magnetometer reference.
+  void setParams(const AttitudeFilterParams& params);
   // Force a state (e.g. a known start, or a test's deliberately wrong start) with sigmas [rad],
   // [rad/s]; the magnetometer reference (if taken at start) is learned from the next mag sample.
   void initialise(double t, const Eigen::Quaterniond& q, const Eigen::Vector3d& bias, double attitude_sigma,

@@ -4,13 +4,16 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
+#include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/MagneticField.h>
+#include <boost/thread/recursive_mutex.hpp>
 
 #include <memory>
 #include <mutex>
 
+#include "quadruped_attitude/AttitudeFilterConfig.h"
 #include "quadruped_attitude/attitude_filter.h"
 
 namespace quadruped_attitude
@@ -30,6 +33,7 @@ private:
   void magCallback(const sensor_msgs::MagneticField::ConstPtr& msg);
   void timerCallback(const ros::TimerEvent&);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void reconfigure(AttitudeFilterConfig& config, uint32_t level);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
@@ -43,6 +47,8 @@ private:
   double min_freq_ = 0.0;
   double max_freq_ = 0.0;
   ros::Publisher pub_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<AttitudeFilterConfig>> reconfigure_server_;
   double stale_timeout_ = 1.0;  // [s]
   ros::WallTime start_wall_;
   ros::WallTime last_imu_wall_;
