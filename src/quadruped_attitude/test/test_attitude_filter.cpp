@@ -288,6 +288,48 @@ TEST(AttitudeFilter, SlowTurnWhileWalking)
   EXPECT_LT(tiltError(f, imu), 0.2 * kDeg);
 }
 
+// The sim trial on a synthetic stream: 5 s standing, then 60 s of trot (2 Hz body rocking,
+// 1-1.5 m/s^2 body accelerations, 6 m/s^2 footfall impacts every 0.25 s) with turns of +-0.3 rad/s,
+// magnetometer off, uncalibrated bias ~1-2 deg/s. Heading RMS <= 2 deg, roll/pitch RMS <= 1 deg.
+TEST(AttitudeFilter, TrotWithTurnsAccuracy)
+{
+  AttitudeFilter f;
+  SyntheticImu imu(kRate, ImuNoise(), 111, Eigen::Quaterniond::Identity());
+  run(f, imu, 5.0, Eigen::Vector3d::Zero());
+  double sum_h = 0.0, sum_r = 0.0, sum_p = 0.0, worst_h = 0.0;
+  int n = 0;
+  for (int k = 0; k < 60 * kRate; ++k)
+  {
+    const double t = k / kRate;
+    const double w = 2.0 * M_PI * 2.0;
+    const double phase = std::fmod(t, 20.0);
+    const double wz = phase < 5.0 ? 0.0 : phase < 10.0 ? 0.3 : phase < 15.0 ? 0.0 : -0.3;
+    // Roll +-2 deg at 2 Hz, pitch +-1 deg at 4 Hz (as body rates).
+    const Eigen::Vector3d omega(2.0 * kDeg * w * std::cos(w * t), 1.0 * kDeg * 2.0 * w * std::cos(2.0 * w * t), wz);
+    Eigen::Vector3d acc(0.5 * std::sin(2.0 * w * t), 1.0 * std::sin(w * t), 1.5 * std::sin(2.0 * w * t));
+    if (std::fmod(t, 0.25) < 0.01)
+    {
+      acc.z() += 6.0;  // footfall
+    }
+    imu.step(omega, acc);
+    feed(f, imu, k);
+    const double eh = headingError(f, imu);
+    const double er = wrapAngle(rollFromQuaternion(f.orientation()) - rollFromQuaternion(imu.q()));
+    const double ep = wrapAngle(pitchFromQuaternion(f.orientation()) - pitchFromQuaternion(imu.q()));
+    sum_h += eh * eh;
+    sum_r += er * er;
+    sum_p += ep * ep;
+    worst_h = std::max(worst_h, eh);
+    ++n;
+  }
+  const double rms_h = std::sqrt(sum_h / n), rms_r = std::sqrt(sum_r / n), rms_p = std::sqrt(sum_p / n);
+  std::printf("trot with turns 60 s: heading RMS %.3f deg (max %.3f), roll RMS %.3f deg, pitch RMS %.3f deg\n",
+              rms_h / kDeg, worst_h / kDeg, rms_r / kDeg, rms_p / kDeg);
+  EXPECT_LT(rms_h, 2.0 * kDeg);
+  EXPECT_LT(rms_r, 1.0 * kDeg);
+  EXPECT_LT(rms_p, 1.0 * kDeg);
+}
+
 // 30 degree magnetic disturbance for 10 s with use_mag: heading deviation at most 2 degrees. The
 // pure rotation keeps norm and dip (only the innovation gate can see it); the added field changes both.
 TEST(AttitudeFilter, MagneticDisturbanceRejected)
