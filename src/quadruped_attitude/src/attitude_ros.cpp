@@ -14,6 +14,33 @@ void param(const ros::NodeHandle& pnh, const std::string& name, double* v)
 }
 }  // namespace
 
+std::vector<std::string> warnUnknownParams(const ros::NodeHandle& pnh, const std::vector<std::string>& known)
+{
+  std::vector<std::string> names, unknown;
+  ros::param::getParamNames(names);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const std::string& n : names)
+  {
+    if (n.compare(0, prefix.size(), prefix) != 0)
+    {
+      continue;
+    }
+    const std::string key = n.substr(prefix.size());
+    bool ok = false;
+    for (const std::string& k : known)
+    {
+      // "calibration/" style entries accept everything below them.
+      ok = ok || key == k || (!k.empty() && k.back() == '/' && key.compare(0, k.size(), k) == 0);
+    }
+    if (!ok)
+    {
+      unknown.push_back(key);
+      ROS_WARN("%s: unknown parameter %s ignored (typo?)", pnh.getNamespace().c_str(), n.c_str());
+    }
+  }
+  return unknown;
+}
+
 AttitudeFilterParams loadFilterParams(const ros::NodeHandle& pnh)
 {
   AttitudeFilterParams p;  // documented defaults, overridden by attitude.yaml
@@ -59,6 +86,41 @@ AttitudeRos::AttitudeRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   if (!(expected_rate > 0.0) || !(stale_timeout_ > 0.0))
   {
     throw std::invalid_argument("attitude_node: expected_rate and stale_timeout must be > 0");
+  }
+  const std::vector<std::string> unknown = warnUnknownParams(pnh_, {"gravity",
+                                                                    "gyro_noise_density",
+                                                                    "gyro_bias_random_walk",
+                                                                    "accel_noise_sigma",
+                                                                    "accel_adaptive_gain",
+                                                                    "accel_reject_threshold",
+                                                                    "initial_tilt_sigma",
+                                                                    "initial_yaw_sigma",
+                                                                    "initial_yaw_sigma_mag",
+                                                                    "initial_bias_sigma",
+                                                                    "init_duration",
+                                                                    "max_initial_bias",
+                                                                    "max_dt",
+                                                                    "rest_window",
+                                                                    "rest_gyro_variance",
+                                                                    "rest_accel_variance",
+                                                                    "rest_gyro_rate",
+                                                                    "rest_accel_deviation",
+                                                                    "use_mag",
+                                                                    "mag_yaw_sigma",
+                                                                    "magnetic_declination",
+                                                                    "mag_reference_norm",
+                                                                    "mag_reference_dip",
+                                                                    "mag_norm_tolerance",
+                                                                    "mag_dip_tolerance",
+                                                                    "mag_innovation_gate",
+                                                                    "mag_reject_timeout",
+                                                                    "mag_reacquire_yaw_sigma",
+                                                                    "expected_rate",
+                                                                    "stale_timeout",
+                                                                    "frame_id"});
+  for (const std::string& u : unknown)
+  {
+    unknown_params_ += (unknown_params_.empty() ? "" : ", ") + u;
   }
   min_freq_ = 0.8 * expected_rate;
   max_freq_ = 1.2 * expected_rate;
@@ -272,6 +334,7 @@ void AttitudeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("resets (time jumped backwards)", s.resets);
   stat.add("gaps", s.gaps);
   stat.add("published", published_);
+  stat.add("unknown parameters (ignored)", unknown_params_);
 }
 
 }  // namespace quadruped_attitude

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "quadruped_attitude/attitude_filter.h"
+#include "quadruped_attitude/attitude_ros.h"
 #include "quadruped_attitude/linux_i2c.h"
 
 namespace quadruped_attitude
@@ -96,6 +97,27 @@ Mpu9250Ros::Mpu9250Ros(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   mag_variance_ = mag_noise * mag_noise;
   group_delay_ = subtract_delay ? regs.group_delay_s : 0.0;
 
+  warnUnknownParams(pnh_, {"i2c_device",
+                           "address",
+                           "accel_range",
+                           "gyro_range",
+                           "sample_rate",
+                           "dlpf_hz",
+                           "use_mag",
+                           "mag_rate",
+                           "max_retries",
+                           "frame_id",
+                           "reconnect_period",
+                           "mounting_rpy",
+                           "apply_calibration",
+                           "calibration/",
+                           "gyro_noise_density",
+                           "accel_noise_density",
+                           "mag_noise",
+                           "stamp_subtract_filter_delay",
+                           "sim_accel",
+                           "sim_gyro",
+                           "sim_mag"});
   imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data_raw", 50);
   if (config_.use_mag)
   {

@@ -73,6 +73,8 @@ class AttitudeNodeTest(unittest.TestCase):
         with self.lock:
             waiting = [s for s in self.diag if 'waiting for data' in s.message]
         self.assertEqual(waiting[0].level, DiagnosticStatus.ERROR)
+        unknown = [v.value for v in waiting[0].values if v.key.startswith('unknown parameters')]
+        self.assertEqual(unknown, ['typo_check_parameter'])
         end = rospy.get_time() + 10.0
         while self.pub.get_num_connections() == 0 and rospy.get_time() < end:
             rospy.sleep(0.05)

@@ -12,6 +12,8 @@
 
 #include <memory>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "quadruped_attitude/AttitudeFilterConfig.h"
 #include "quadruped_attitude/attitude_filter.h"
@@ -21,6 +23,10 @@ namespace quadruped_attitude
 // Reads the filter parameters (private namespace, names as in AttitudeFilterParams) and validates
 // them; throws std::invalid_argument.
 AttitudeFilterParams loadFilterParams(const ros::NodeHandle& pnh);
+
+// Warn about parameters in the node's private namespace that it does not read (typos in YAML).
+// Returns their names.
+std::vector<std::string> warnUnknownParams(const ros::NodeHandle& pnh, const std::vector<std::string>& known);
 
 class AttitudeRos
 {
@@ -57,6 +63,7 @@ private:
   bool have_mag_ = false;
   unsigned long published_ = 0;
   std::string frame_id_;
+  std::string unknown_params_;  // for the diagnostics
 };
 
 }  // namespace quadruped_attitude
