@@ -161,6 +161,9 @@ bool Mpu9250Ros::connect()
       s->setState(vectorParam(pnh_, "sim_accel", Eigen::Vector3d(0.0, 0.0, 9.80665)),
                   vectorParam(pnh_, "sim_gyro", Eigen::Vector3d::Zero()),
                   vectorParam(pnh_, "sim_mag", Eigen::Vector3d(0.0, 30e-6, -36e-6)), 25.0);
+      int who_am_i = mpu9250_reg::kWhoAmIValue;  // another value tests the wrong-device path
+      pnh_.param("sim_who_am_i", who_am_i, who_am_i);
+      s->setWhoAmI(static_cast<uint8_t>(who_am_i));
       sim = s.get();
       bus = std::move(s);
     }

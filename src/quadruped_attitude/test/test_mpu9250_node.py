@@ -119,6 +119,13 @@ class MissingDeviceTest(unittest.TestCase):
         # Still alive, and nothing published.
         self.assertIn('/mpu9250_node', rosnode.get_node_names())
         self.assertEqual(len(raw.msgs), 0)
+        # Wrong WHO_AM_I: the reason and the value are in the diagnostics.
+        wrong = mpu_status(diag.wait(0, 0.1), 'wrong/mpu9250_node')
+        self.assertTrue(wrong, 'no diagnostics of the wrong-device node')
+        self.assertEqual(wrong[-1].level, DiagnosticStatus.ERROR)
+        self.assertIn('WHO_AM_I', wrong[-1].message)
+        self.assertIn('0x70', wrong[-1].message)
+        self.assertIn('/wrong/mpu9250_node', rosnode.get_node_names())
 
 
 if __name__ == '__main__':
