@@ -24,8 +24,16 @@
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rospy</exec_depend>
 
+  <test_depend>geometry_msgs</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>nav_msgs</test_depend>
+  <test_depend>quadruped_description</test_depend>
+  <test_depend>quadruped_gait</test_depend>
+  <test_depend>quadruped_ik</test_depend>
+  <test_depend>quadruped_msgs</test_depend>
+  <test_depend>quadruped_sim</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>std_msgs</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

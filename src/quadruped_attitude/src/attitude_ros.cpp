@@ -131,10 +131,13 @@ AttitudeRos::AttitudeRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   pub_diag_ = std::make_unique<diagnostic_updater::TopicDiagnostic>(
       "imu/data", updater_, diagnostic_updater::FrequencyStatusParam(&min_freq_, &max_freq_, 0.0, 10),
       diagnostic_updater::TimeStampStatusParam(-1.0, 0.5));
-  imu_sub_ = nh_.subscribe("imu/data_raw", 50, &AttitudeRos::imuCallback, this, ros::TransportHints().tcpNoDelay());
+  // Deep queues: a dropped sample is rotation the filter never integrates (a heading step), so
+  // rather queue a few seconds when the process is starved (e.g. the simulator running faster than
+  // real time on a loaded machine).
+  imu_sub_ = nh_.subscribe("imu/data_raw", 1000, &AttitudeRos::imuCallback, this, ros::TransportHints().tcpNoDelay());
   if (filter_->params().use_mag)
   {
-    mag_sub_ = nh_.subscribe("imu/mag", 50, &AttitudeRos::magCallback, this, ros::TransportHints().tcpNoDelay());
+    mag_sub_ = nh_.subscribe("imu/mag", 1000, &AttitudeRos::magCallback, this, ros::TransportHints().tcpNoDelay());
   }
   // Live tuning: seed the server with the loaded values, then listen.
   reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<AttitudeFilterConfig>>(reconfigure_mutex_, pnh_);
