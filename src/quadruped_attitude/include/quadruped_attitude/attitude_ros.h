@@ -1,0 +1,69 @@
+// ROS wrapper of AttitudeFilter, shared by attitude_node and the nodelet: /imu/data_raw (+ /imu/mag)
+// in, /imu/data out, diagnostics.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
+#include <dynamic_reconfigure/server.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/MagneticField.h>
+#include <boost/thread/recursive_mutex.hpp>
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "quadruped_attitude/AttitudeFilterConfig.h"
+#include "quadruped_attitude/attitude_filter.h"
+
+namespace quadruped_attitude
+{
+// Reads the filter parameters (private namespace, names as in AttitudeFilterParams) and validates
+// them; throws std::invalid_argument.
+AttitudeFilterParams loadFilterParams(const ros::NodeHandle& pnh);
+
+// Warn about parameters in the node's private namespace that it does not read (typos in YAML).
+// Returns their names.
+std::vector<std::string> warnUnknownParams(const ros::NodeHandle& pnh, const std::vector<std::string>& known);
+
+class AttitudeRos
+{
+public:
+  // nh: topics; pnh: parameters. Throws std::invalid_argument on bad parameters.
+  AttitudeRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+private:
+  void imuCallback(const sensor_msgs::Imu::ConstPtr& msg);
+  void magCallback(const sensor_msgs::MagneticField::ConstPtr& msg);
+  void timerCallback(const ros::TimerEvent&);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void reconfigure(AttitudeFilterConfig& config, uint32_t level);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  std::mutex mutex_;
+  std::unique_ptr<AttitudeFilter> filter_;
+  ros::Subscriber imu_sub_;
+  ros::Subscriber mag_sub_;
+  ros::Timer timer_;
+  diagnostic_updater::Updater updater_;
+  std::unique_ptr<diagnostic_updater::TopicDiagnostic> pub_diag_;
+  double min_freq_ = 0.0;
+  double max_freq_ = 0.0;
+  ros::Publisher pub_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<AttitudeFilterConfig>> reconfigure_server_;
+  double stale_timeout_ = 1.0;  // [s]
+  ros::WallTime start_wall_;
+  ros::WallTime last_imu_wall_;
+  ros::WallTime last_mag_wall_;
+  bool have_imu_ = false;
+  bool have_mag_ = false;
+  unsigned long published_ = 0;
+  std::string frame_id_;
+  std::string unknown_params_;  // for the diagnostics
+};
+
+}  // namespace quadruped_attitude
