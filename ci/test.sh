@@ -21,9 +21,14 @@ ws_source
 
 # Old results would be counted again: start from none.
 find build -path '*/test_results/*' \( -name '*.xml' -o -name '*.txt' \) -delete 2>/dev/null || true
-# One package at a time: rostests of different packages must not share a master port or the CPU.
-catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD_JOBS:-$(nproc)}" -p 1 \
-  --catkin-make-args run_tests -- $(catkin list --unformatted --quiet)
+# Test binaries build in parallel; the tests then run one at a time (make -j1, one package at a
+# time): the simulator trials run in lockstep as fast as the CPU allows, and two at once would
+# starve each other's asynchronous inputs (/cmd_vel, /imu/data).
+packages=$(catkin list --unformatted --quiet)
+catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD_JOBS:-$(nproc)}" \
+  --catkin-make-args tests -- $packages
+catkin build --no-status --no-notify --no-deps --continue-on-failure -j 1 -p 1 \
+  --catkin-make-args run_tests -- $packages
 run_status=$?  # non-zero when a test target failed to build or a test binary crashed before writing results
 
 echo

@@ -18,7 +18,6 @@
   <depend>sensor_msgs</depend>
 
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>quadruped_bringup</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
@@ -27,11 +26,7 @@
   <test_depend>geometry_msgs</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>nav_msgs</test_depend>
-  <test_depend>quadruped_description</test_depend>
-  <test_depend>quadruped_gait</test_depend>
-  <test_depend>quadruped_ik</test_depend>
   <test_depend>quadruped_msgs</test_depend>
-  <test_depend>quadruped_sim</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>std_msgs</test_depend>
 

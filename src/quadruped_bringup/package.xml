@@ -8,6 +8,8 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <exec_depend>nodelet</exec_depend>
+  <exec_depend>quadruped_attitude</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_gait</exec_depend>
   <exec_depend>quadruped_ik</exec_depend>

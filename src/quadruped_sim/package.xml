@@ -27,8 +27,8 @@
   <depend>std_srvs</depend>
   <depend>urdfdom</depend>
 
-  <!-- Benchmark launch file. The rostests also use quadruped_bringup (sim.yaml, sim.launch); it cannot be
-       declared here: quadruped_bringup exec-depends on this package and catkin_tools fails on the cycle. -->
+  <!-- The node's rostests need quadruped_bringup's sim.yaml, so they live in quadruped_bringup/test
+       (bringup depends on this package, not the other way round). -->
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rospy</exec_depend>

@@ -1,7 +1,7 @@
 <launch>
   <!-- The simulated robot: ODE sim_node (same topics as the real robot), robot_state_publisher, and rviz
        if asked. Runs headless by default (no display needed). All parameters: config/sim.yaml.
-       With controller:=true (default) also ik_node + gait_node: the robot stands up and waits for /cmd_vel
+       With controller:=true (default) also ik_node + gait_node + attitude_node: the robot stands up and waits for /cmd_vel
        (demo:=true drives a scripted walk; or rosrun quadruped_gait teleop_key.py in another terminal). -->
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="lockstep" default="true" doc="step in lockstep with /joint_commands (while a controller publishes)"/>
@@ -12,8 +12,8 @@
   <arg name="gait" default="trot" doc="gait preset of config/gait.yaml: trot, walk, pace"/>
   <arg name="gait_config" default="$(find quadruped_bringup)/config/gait.yaml" doc="gait parameters"/>
   <arg name="gait_overrides" default="" doc="optional YAML of gait parameters loaded over gait_config"/>
-  <arg name="imu_from_truth" default="true"
-       doc="heading for the gait from the simulator's true attitude (until the attitude filter runs here)"/>
+  <arg name="imu_from_truth" default="false"
+       doc="heading for the gait from the simulator's true attitude instead of the attitude filter (debugging)"/>
   <arg name="demo" default="false" doc="scripted /cmd_vel demo (forward, turn, sideways, back, stop)"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -37,6 +37,11 @@
       <arg name="gait" value="$(arg gait)"/>
     </include>
     <node name="ground_truth_to_imu" pkg="quadruped_gait" type="ground_truth_to_imu.py" if="$(arg imu_from_truth)"/>
+    <!-- The attitude filter on the simulated MPU-9250 (/imu/data_raw, one sample per control cycle). -->
+    <include file="$(find quadruped_bringup)/launch/attitude.launch" unless="$(arg imu_from_truth)">
+      <arg name="driver" value="false"/>
+      <arg name="expected_rate" value="300.0"/>
+    </include>
     <node name="demo_walk" pkg="quadruped_gait" type="demo_walk.py" output="screen" if="$(arg demo)"/>
   </group>
   <node name="rviz" pkg="rviz" type="rviz" args="-d $(find quadruped_description)/rviz/quadruped.rviz" if="$(arg rviz)"

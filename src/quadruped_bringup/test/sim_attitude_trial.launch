@@ -27,7 +27,7 @@
     <arg name="config" value="$(find quadruped_bringup)/config/gait.yaml"/>
   </include>
   <param name="gait_node/heading_correction" value="$(arg heading_correction)"/>
-  <include file="$(find quadruped_attitude)/launch/attitude.launch">
+  <include file="$(find quadruped_bringup)/launch/attitude.launch">
     <arg name="driver" value="false"/>
     <arg name="expected_rate" value="300.0"/>
   </include>
