@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Run the robot: install what is missing, build, then launch.
 # Without a display (no $DISPLAY) rviz is left out and everything else runs headless.
-# Extra arguments go to roslaunch (e.g. rviz:=false).
+# It starts the simulated robot (sim.launch) with the scripted walking demo; extra arguments go to
+# roslaunch and override those (e.g. demo:=false to stand and wait for /cmd_vel).
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 bash "$WS/ci/install_deps.sh"
@@ -13,4 +14,4 @@ if [ -n "${DISPLAY:-}" ]; then
 else
   echo "run: no DISPLAY, starting without rviz (set DISPLAY, or use xvfb-run, to see the robot)"
 fi
-exec roslaunch quadruped_bringup sim.launch rviz:="$rviz" "$@"
+exec roslaunch quadruped_bringup sim.launch rviz:="$rviz" demo:=true "$@"
