@@ -77,13 +77,16 @@ class GaitNodeTest(unittest.TestCase):
         t.linear.x, t.linear.y, t.angular.z = vx, vy, wz
         self.__class__.cmd = t
 
-    def wait_mode(self, modes, timeout):
+    def wait_until(self, predicate, timeout):
         end = rospy.Time.now() + rospy.Duration(timeout)
         while rospy.Time.now() < end and not rospy.is_shutdown():
-            if self.state is not None and self.state.mode in modes:
+            if self.state is not None and predicate():
                 return True
             rospy.sleep(0.02)
         return False
+
+    def wait_mode(self, modes, timeout):
+        return self.wait_until(lambda: self.state.mode in modes, timeout)
 
     def test_interface(self):
         self.assertTrue(self.wait_mode(["standing"], 20.0), "did not stand up: %s" % (self.state and self.state.mode))
@@ -107,7 +110,11 @@ class GaitNodeTest(unittest.TestCase):
         # Walk forward: legs swing, odometry advances.
         self.set_cmd(0.1)
         self.assertTrue(self.wait_mode(["walking"], 5.0))
-        rospy.sleep(1.5)
+        # The acceleration limit ramps the command up; how long that takes in wall time depends on how
+        # fast the joint_states stream runs, so wait for the ramp rather than for a fixed time.
+        self.assertTrue(self.wait_until(lambda: abs(self.state.cmd_vel.linear.x - 0.1) < 1e-6, 10.0),
+                        "commanded speed never reached 0.1 m/s: %.4f" % self.state.cmd_vel.linear.x)
+        rospy.sleep(1.0)
         with self.lock:
             recent = self.targets[-100:]
         self.assertTrue(any(not all(m.in_stance) for m in recent), "no leg ever in swing")
