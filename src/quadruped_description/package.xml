@@ -21,5 +21,6 @@
   <test_depend>eigen</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>tf2_ros</test_depend>
+  <test_depend>yaml-cpp</test_depend>
   <test_depend>sensor_msgs</test_depend>
 </package>

@@ -6,6 +6,7 @@ find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater kdl_p
 find_package(Eigen3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -37,7 +38,8 @@ target_link_libraries(ik_node ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES})
 # Benchmark (not a test): IK time per control cycle, KDL vs closed form.
 add_executable(ik_benchmark src/ik_benchmark.cpp)
 target_compile_options(ik_benchmark PRIVATE ${warnings})
-target_link_libraries(ik_benchmark ${PROJECT_NAME}_core)
+target_include_directories(ik_benchmark SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(ik_benchmark ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -54,7 +56,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME} test/test_closed_form.cpp test/test_ik_cycle.cpp test/test_leg_kinematics.cpp)
   target_compile_options(test_${PROJECT_NAME} PRIVATE ${warnings})
   target_compile_definitions(test_${PROJECT_NAME} PRIVATE URDF_PATH="${urdf_path}" STANCE_PATH="${stance_path}")
-  target_link_libraries(test_${PROJECT_NAME} ${PROJECT_NAME}_core)
+  target_include_directories(test_${PROJECT_NAME} SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_${PROJECT_NAME} ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
   add_rostest_gtest(test_ik_node test/ik_node.test test/test_ik_node.cpp)
   target_compile_options(test_ik_node PRIVATE ${warnings})

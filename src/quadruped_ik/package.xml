@@ -24,6 +24,8 @@
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
   <depend>urdfdom</depend>
+  <!-- ik_benchmark and the tests read nominal_stance.yaml -->
+  <build_depend>yaml-cpp</build_depend>
 
   <test_depend>quadruped_description</test_depend>
   <test_depend>rostest</test_depend>

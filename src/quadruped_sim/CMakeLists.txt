@@ -5,6 +5,7 @@ find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater geome
                                         roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED ode)
 
@@ -39,7 +40,8 @@ target_link_libraries(echo_controller ${catkin_LIBRARIES})
 
 add_executable(sim_benchmark bench/sim_benchmark.cpp)
 target_compile_options(sim_benchmark PRIVATE ${WARN})
-target_link_libraries(sim_benchmark ${PROJECT_NAME}_core)
+target_include_directories(sim_benchmark SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(sim_benchmark ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
 install(TARGETS echo_controller ${PROJECT_NAME}_core sim_benchmark sim_node
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -53,11 +55,14 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(kdl_parser REQUIRED)
   find_package(orocos_kdl REQUIRED)
-  set(DESC_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../quadruped_description")
+  find_package(quadruped_description REQUIRED)
+  set(DESC_DIR "${quadruped_description_SOURCE_PREFIX}")
   catkin_add_gtest(test_sim_core test/test_main.cpp test/test_model.cpp test/test_simulator.cpp test/test_terrain.cpp)
   target_compile_options(test_sim_core PRIVATE ${WARN})
   target_compile_definitions(test_sim_core PRIVATE URDF_PATH="${DESC_DIR}/urdf/quadruped.urdf"
                              STANCE_PATH="${DESC_DIR}/config/nominal_stance.yaml")
-  target_include_directories(test_sim_core SYSTEM PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS})
-  target_link_libraries(test_sim_core ${PROJECT_NAME}_core ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES})
+  target_include_directories(test_sim_core SYSTEM PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS}
+                             ${YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(test_sim_core ${PROJECT_NAME}_core ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES}
+                        ${YAML_CPP_LIBRARIES})
 endif()

@@ -26,6 +26,8 @@
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>urdfdom</depend>
+  <!-- sim_benchmark and the tests read nominal_stance.yaml -->
+  <build_depend>yaml-cpp</build_depend>
 
   <!-- The node's rostests need quadruped_bringup's sim.yaml, so they live in quadruped_bringup/test
        (bringup depends on this package, not the other way round). -->
@@ -34,6 +36,7 @@
   <exec_depend>rospy</exec_depend>
 
   <test_depend>kdl_parser</test_depend>
+  <test_depend>quadruped_description</test_depend>
   <test_depend>orocos_kdl</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>tf2_ros</test_depend>

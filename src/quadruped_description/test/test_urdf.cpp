@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
+#include <yaml-cpp/yaml.h>
 #include <kdl/frames.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
@@ -30,23 +31,9 @@ std::string readFile(const std::string& path)
   return ss.str();
 }
 
-// The stance file is a flat "joint: angle" YAML map; a line parser avoids a yaml-cpp dependency.
 std::map<std::string, double> readStance(const std::string& path)
 {
-  std::map<std::string, double> out;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line))
-  {
-    line = line.substr(0, line.find('#'));
-    const auto colon = line.find(':');
-    if (colon == std::string::npos)
-      continue;
-    std::string key = line.substr(0, colon);
-    key.erase(std::remove_if(key.begin(), key.end(), ::isspace), key.end());
-    out[key] = std::stod(line.substr(colon + 1));
-  }
-  return out;
+  return YAML::LoadFile(path).as<std::map<std::string, double>>();
 }
 
 class UrdfTest : public ::testing::Test

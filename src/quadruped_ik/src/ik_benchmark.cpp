@@ -20,6 +20,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include <yaml-cpp/yaml.h>
 #include <vector>
 
 namespace
@@ -40,24 +42,7 @@ std::string readFile(const std::string& path)
 
 std::map<std::string, double> readFlatYaml(const std::string& path)
 {
-  std::map<std::string, double> out;
-  std::istringstream in(readFile(path));
-  std::string line;
-  while (std::getline(in, line))
-  {
-    line = line.substr(0, line.find('#'));
-    const auto colon = line.find(':');
-    if (colon == std::string::npos)
-      continue;
-    std::string key = line.substr(0, colon);
-    key.erase(std::remove_if(key.begin(), key.end(),
-                             [](unsigned char c) {
-                               return std::isspace(c);
-                             }),
-              key.end());
-    out[key] = std::stod(line.substr(colon + 1));
-  }
-  return out;
+  return YAML::LoadFile(path).as<std::map<std::string, double>>();
 }
 
 struct Gait

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 namespace quadruped_ik_test
 {
 inline std::string readFile(const std::string& path)
@@ -26,27 +28,10 @@ inline std::string urdf()
   return xml;
 }
 
-// nominal_stance.yaml is a flat "joint: angle" map; a line parser avoids a yaml-cpp dependency.
+// nominal_stance.yaml: a flat "joint: angle" map [rad].
 inline std::map<std::string, double> nominalStance()
 {
-  std::map<std::string, double> out;
-  std::ifstream in(STANCE_PATH);
-  std::string line;
-  while (std::getline(in, line))
-  {
-    line = line.substr(0, line.find('#'));
-    const auto colon = line.find(':');
-    if (colon == std::string::npos)
-      continue;
-    std::string key = line.substr(0, colon);
-    key.erase(std::remove_if(key.begin(), key.end(),
-                             [](unsigned char c) {
-                               return std::isspace(c);
-                             }),
-              key.end());
-    out[key] = std::stod(line.substr(colon + 1));
-  }
-  return out;
+  return YAML::LoadFile(STANCE_PATH).as<std::map<std::string, double>>();
 }
 
 inline bool withinLimits(const Eigen::Vector3d& q, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi)

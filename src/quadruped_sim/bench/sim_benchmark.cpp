@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 using quadruped_sim::RobotModel;
 using quadruped_sim::SimConfig;
 using quadruped_sim::Simulator;
@@ -37,20 +39,11 @@ std::string readFile(const std::string& path)
 std::vector<double> readStance(const std::string& path, const RobotModel& model)
 {
   std::vector<double> q(model.joints().size(), 0.0);
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line))
+  for (const auto& [name, angle] : YAML::LoadFile(path).as<std::map<std::string, double>>())
   {
-    line = line.substr(0, line.find('#'));
-    const auto colon = line.find(':');
-    if (colon == std::string::npos)
-      continue;
-    std::string key = line.substr(0, colon);
-    key.erase(0, key.find_first_not_of(' '));
-    key.erase(key.find_last_not_of(' ') + 1);
-    const int j = model.jointIndex(key);
+    const int j = model.jointIndex(name);
     if (j >= 0)
-      q[j] = std::stod(line.substr(colon + 1));
+      q[j] = angle;
   }
   return q;
 }

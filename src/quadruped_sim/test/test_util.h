@@ -9,6 +9,8 @@
 #include <map>
 #include <sstream>
 #include <string>
+
+#include <yaml-cpp/yaml.h>
 #include <vector>
 
 namespace quadruped_sim_test
@@ -26,23 +28,10 @@ inline std::string urdfXml()
   return readFile(URDF_PATH);
 }
 
-// Flat "joint: angle" YAML (comments allowed); a line parser avoids a yaml-cpp dependency.
+// nominal_stance.yaml: a flat "joint: angle" map [rad].
 inline std::map<std::string, double> readStance()
 {
-  std::map<std::string, double> out;
-  std::ifstream in(STANCE_PATH);
-  std::string line;
-  while (std::getline(in, line))
-  {
-    line = line.substr(0, line.find('#'));
-    const auto colon = line.find(':');
-    if (colon == std::string::npos)
-      continue;
-    std::string key = line.substr(0, colon);
-    key.erase(std::remove_if(key.begin(), key.end(), ::isspace), key.end());
-    out[key] = std::stod(line.substr(colon + 1));
-  }
-  return out;
+  return YAML::LoadFile(STANCE_PATH).as<std::map<std::string, double>>();
 }
 
 inline std::vector<double> stance(const quadruped_sim::RobotModel& m)
