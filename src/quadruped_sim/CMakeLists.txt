@@ -43,7 +43,12 @@ target_compile_options(sim_benchmark PRIVATE ${WARN})
 target_include_directories(sim_benchmark SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(sim_benchmark ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
-install(TARGETS echo_controller ${PROJECT_NAME}_core sim_benchmark sim_node
+add_executable(solver_accuracy bench/solver_accuracy.cpp)
+target_compile_options(solver_accuracy PRIVATE ${WARN})
+target_include_directories(solver_accuracy SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(solver_accuracy ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+
+install(TARGETS echo_controller ${PROJECT_NAME}_core sim_benchmark sim_node solver_accuracy
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
