@@ -53,6 +53,8 @@ struct Trace
   double stand_height = 0.0;    // [m] trunk height at the end of standing
   double cpu_per_step = 0.0;    // [s]
   std::size_t stand_index = 0;  // first control step of the trot
+  double rest_accel_std = 0.0;  // [m/s^2] trunk acceleration jitter while standing (last 0.5 s)
+  double law_error = 0.0;       // [N m] worst |effort - b Kp (goal - q)| while standing (last 0.5 s)
 };
 
 // Worst distance between where the parent says a hinge is and where the child is (ODE constraint drift).
@@ -81,6 +83,8 @@ Trace runTrial(const RobotModel& model, const std::vector<double>& stance, int i
   Trace tr;
   tr.stand_index = stand;
   std::vector<double> cmd = stance;
+  std::vector<double> acc;
+  Eigen::Vector3d v_prev = Eigen::Vector3d::Zero();
   const double c0 = threadCpu();
   for (int k = 0; k < stand + trot; ++k)
   {
@@ -104,10 +108,28 @@ Trace runTrial(const RobotModel& model, const std::vector<double>& stance, int i
     tr.effort.push_back(sim.jointEfforts());
     tr.trunk.push_back(sim.groundTruth().pose.translation());
     tr.max_separation = std::max(tr.max_separation, separation(sim));
+    const auto& g = sim.groundTruth();
+    const Eigen::Vector3d v = g.pose.linear() * g.linear;
+    if (k >= stand - stand / 4 && k < stand)
+    {
+      acc.push_back((v - v_prev).z() / dt);
+      for (std::size_t i = 0; i < model.joints().size(); ++i)
+      {
+        const double law = model.joints()[i].damping * cfg.servo.position_gain * (cmd[i] - sim.trueJointPositions()[i]);
+        tr.law_error = std::max(tr.law_error, std::abs(sim.jointEfforts()[i] - law));
+      }
+    }
+    v_prev = v;
     if (k == stand - 1)
       tr.stand_height = sim.groundTruth().pose.translation().z();
   }
   tr.cpu_per_step = (threadCpu() - c0) / (stand + trot);
+  double mean = 0.0, var = 0.0;
+  for (double a : acc)
+    mean += a / acc.size();
+  for (double a : acc)
+    var += (a - mean) * (a - mean) / acc.size();
+  tr.rest_accel_std = std::sqrt(var);
   return tr;
 }
 }  // namespace
@@ -138,8 +160,10 @@ int main(int argc, char** argv)
     if (counts.empty())
       counts = {{10, -1.0}, {20, -1.0}, {25, -1.0}, {30, -1.0}, {40, -1.0}, {50, -1.0}, {100, -1.0}};
     const Trace ref = runTrial(model, stance, 400, -1.0);
-    std::printf("reference 400 iterations: standing trunk height %.5f m, joint separation max %.3f mm\n",
-                ref.stand_height, 1e3 * ref.max_separation);
+    std::printf(
+        "reference 400 iterations: standing trunk height %.5f m, joint separation max %.3f mm, at rest: accel "
+        "jitter %.4f m/s^2, effort - servo law %.4f N m\n",
+        ref.stand_height, 1e3 * ref.max_separation, ref.rest_accel_std, ref.law_error);
     for (const auto& [n, sor] : counts)
     {
       const Trace t = runTrial(model, stance, n, sor);
@@ -161,10 +185,11 @@ int main(int argc, char** argv)
       std::printf(
           "%3d iterations, SOR %.2f: CPU %6.1f us/control step (RTF %5.1f) | joint separation max %6.3f mm | standing "
           "height %+7.3f mm vs ref | standing effort RMS error %.4f N m (RMS effort %.3f) | trunk position error max "
-          "%6.2f mm\n",
+          "%6.2f mm | at rest: accel jitter %.4f m/s^2, effort - servo law %.4f N m\n",
           n, sor > 0.0 ? sor : SimConfig().physics.sor, 1e6 * t.cpu_per_step,
           1e-9 * SimConfig().physics.control_period_ns / t.cpu_per_step, 1e3 * t.max_separation,
-          1e3 * (t.stand_height - ref.stand_height), std::sqrt(e2 / cnt), std::sqrt(e2_ref / cnt), 1e3 * dp_max);
+          1e3 * (t.stand_height - ref.stand_height), std::sqrt(e2 / cnt), std::sqrt(e2_ref / cnt), 1e3 * dp_max,
+          t.rest_accel_std, t.law_error);
     }
   }
   catch (const std::exception& e)
