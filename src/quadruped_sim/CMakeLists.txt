@@ -43,12 +43,16 @@ target_compile_options(sim_benchmark PRIVATE ${WARN})
 target_include_directories(sim_benchmark SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(sim_benchmark ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
+add_executable(ode_reference bench/ode_reference.cpp)
+target_compile_options(ode_reference PRIVATE ${WARN})
+target_link_libraries(ode_reference ${ODE_LIBRARIES})
+
 add_executable(solver_accuracy bench/solver_accuracy.cpp)
 target_compile_options(solver_accuracy PRIVATE ${WARN})
 target_include_directories(solver_accuracy SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(solver_accuracy ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
-install(TARGETS echo_controller ${PROJECT_NAME}_core sim_benchmark sim_node solver_accuracy
+install(TARGETS echo_controller ode_reference ${PROJECT_NAME}_core sim_benchmark sim_node solver_accuracy
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
