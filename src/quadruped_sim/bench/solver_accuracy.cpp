@@ -69,13 +69,15 @@ double separation(const Simulator& sim)
   return worst;
 }
 
-Trace runTrial(const RobotModel& model, const std::vector<double>& stance, int iterations, double sor)
+Trace runTrial(const RobotModel& model, const std::vector<double>& stance, int iterations, double sor, int substeps)
 {
   SimConfig cfg;
   cfg.initial.joints = stance;
   cfg.physics.iterations = iterations;
   if (sor > 0.0)
     cfg.physics.sor = sor;
+  if (substeps > 0)
+    cfg.physics.substeps = substeps;
   Simulator sim(model, Terrain(TerrainConfig()), cfg);
   const double dt = 1e-9 * cfg.physics.control_period_ns;
   const int stand = static_cast<int>(2.0 / dt);
@@ -148,25 +150,34 @@ int main(int argc, char** argv)
     for (const auto& [name, angle] : YAML::LoadFile(argv[2]).as<std::map<std::string, double>>())
       if (model.jointIndex(name) >= 0)
         stance[model.jointIndex(name)] = angle;
-    // Each argument: N or N:W (iterations, SOR factor; default the SimConfig's).
-    std::vector<std::pair<int, double>> counts;
+    // Each argument: N[:W[:S]] (iterations, SOR factor, substeps per control period; default the SimConfig's).
+    struct Case
+    {
+      int n;
+      double sor;
+      int substeps;
+    };
+    std::vector<Case> counts;
     for (int i = 3; i < argc; ++i)
     {
-      const std::string a = argv[i];
-      const auto colon = a.find(':');
-      counts.emplace_back(std::stoi(a.substr(0, colon)),
-                          colon == std::string::npos ? -1.0 : std::stod(a.substr(colon + 1)));
+      std::stringstream a(argv[i]);
+      std::string n, w, sub;
+      std::getline(a, n, ':');
+      std::getline(a, w, ':');
+      std::getline(a, sub, ':');
+      counts.push_back({std::stoi(n), w.empty() ? -1.0 : std::stod(w), sub.empty() ? -1 : std::stoi(sub)});
     }
     if (counts.empty())
-      counts = {{10, -1.0}, {20, -1.0}, {25, -1.0}, {30, -1.0}, {40, -1.0}, {50, -1.0}, {100, -1.0}};
-    const Trace ref = runTrial(model, stance, 400, -1.0);
+      for (int n : {10, 20, 30, 40, 50, 100})
+        counts.push_back({n, -1.0, -1});
+    const Trace ref = runTrial(model, stance, 400, -1.0, -1);
     std::printf(
         "reference 400 iterations: standing trunk height %.5f m, joint separation max %.3f mm, at rest: accel "
         "jitter %.4f m/s^2, effort - servo law %.4f N m\n",
         ref.stand_height, 1e3 * ref.max_separation, ref.rest_accel_std, ref.law_error);
-    for (const auto& [n, sor] : counts)
+    for (const auto& [n, sor, substeps] : counts)
     {
-      const Trace t = runTrial(model, stance, n, sor);
+      const Trace t = runTrial(model, stance, n, sor, substeps);
       double e2 = 0.0, e2_ref = 0.0, dp_max = 0.0;
       std::size_t cnt = 0;
       // Effort error while standing (last 0.5 s): once the legs move, runs diverge like any chaotic
@@ -183,11 +194,12 @@ int main(int argc, char** argv)
       for (std::size_t k = 0; k < t.trunk.size(); ++k)
         dp_max = std::max(dp_max, (t.trunk[k] - ref.trunk[k]).norm());
       std::printf(
-          "%3d iterations, SOR %.2f: CPU %6.1f us/control step (RTF %5.1f) | joint separation max %6.3f mm | standing "
+          "%3d iterations, SOR %.2f, %d substeps: CPU %6.1f us/control step (RTF %5.1f) | joint separation max %6.3f "
+          "mm | standing "
           "height %+7.3f mm vs ref | standing effort RMS error %.4f N m (RMS effort %.3f) | trunk position error max "
           "%6.2f mm | at rest: accel jitter %.4f m/s^2, effort - servo law %.4f N m\n",
-          n, sor > 0.0 ? sor : SimConfig().physics.sor, 1e6 * t.cpu_per_step,
-          1e-9 * SimConfig().physics.control_period_ns / t.cpu_per_step, 1e3 * t.max_separation,
+          n, sor > 0.0 ? sor : SimConfig().physics.sor, substeps > 0 ? substeps : SimConfig().physics.substeps,
+          1e6 * t.cpu_per_step, 1e-9 * SimConfig().physics.control_period_ns / t.cpu_per_step, 1e3 * t.max_separation,
           1e3 * (t.stand_height - ref.stand_height), std::sqrt(e2 / cnt), std::sqrt(e2_ref / cnt), 1e3 * dp_max,
           t.rest_accel_std, t.law_error);
     }
