@@ -3,7 +3,6 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 #include <utility>
 
 namespace quadruped_ik
@@ -31,21 +30,31 @@ bool IkCycle::setMeasured(const std::vector<std::string>& names, const std::vect
     ++counters_.bad_joint_states;
     return false;
   }
-  std::unordered_map<std::string, double> by_name;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    by_name[names[i]] = positions[i];
+  // /joint_states arrives at 300 Hz with the same name list every time: rebuild the joint -> index
+  // table only when the list changes. The last duplicate of a name wins.
+  if (names != measured_names_)
+  {
+    measured_names_ = names;
+    for (auto& leg : measured_index_)
+      leg.fill(-1);
+    for (std::size_t i = 0; i < names.size(); ++i)
+      for (std::size_t leg = 0; leg < kLegCount; ++leg)
+        for (std::size_t j = 0; j < kJointsPerLeg; ++j)
+          if (names[i] == kin_.jointNames(leg)[j])
+            measured_index_[leg][j] = static_cast<int>(i);
+  }
   std::array<Eigen::Vector3d, kLegCount> m;
   for (std::size_t leg = 0; leg < kLegCount; ++leg)
   {
     for (std::size_t j = 0; j < kJointsPerLeg; ++j)
     {
-      const auto it = by_name.find(kin_.jointNames(leg)[j]);
-      if (it == by_name.end() || !std::isfinite(it->second))
+      const int index = measured_index_[leg][j];
+      if (index < 0 || !std::isfinite(positions[index]))
       {
         ++counters_.bad_joint_states;
         return false;
       }
-      m[leg](j) = it->second;
+      m[leg](j) = positions[index];
     }
   }
   measured_ = m;

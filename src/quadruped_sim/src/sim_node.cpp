@@ -80,7 +80,6 @@ public:
     updater_.setHardwareID("quadruped_sim");
     updater_.add("simulator", this, &SimNode::diagnose);
     prepareMessages();
-    index_.assign(sim_->jointCount(), -1);
     cmd_pos_.assign(sim_->jointCount(), 0.0);
     cmd_vel_.assign(sim_->jointCount(), 0.0);
   }
@@ -475,7 +474,7 @@ private:
   geometry_msgs::WrenchStamped force_msg_;
   nav_msgs::Odometry truth_msg_;
   std::vector<std::string> cmd_names_;
-  std::vector<int> cmd_map_, index_;
+  std::vector<int> cmd_map_;
   std::vector<double> cmd_pos_, cmd_vel_;
   ros::Time waiting_for_;
   bool answered_ = false;

@@ -86,6 +86,8 @@ private:
   double t_solution_ = 0.0;
   std::array<Eigen::Vector3d, kLegCount> measured_;
   bool have_measured_ = false;
+  std::vector<std::string> measured_names_;                               // name list the index was built for
+  std::array<std::array<int, kJointsPerLeg>, kLegCount> measured_index_;  // joint -> /joint_states index, -1: absent
   bool last_reseeded_ = false;
   IkCycleCounters counters_;
 };
