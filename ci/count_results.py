@@ -17,6 +17,7 @@ def main(args):
     folders = args or ["build"]
     passed = skipped = 0
     failed = extra_failed
+    failures = []
     for folder in folders:
         for path in sorted(Path(folder).rglob("*.xml")):
             if "test_results" not in path.parts and "lint_results" not in path.parts:
@@ -30,12 +31,23 @@ def main(args):
             if root.tag not in ("testsuite", "testsuites"):
                 continue
             for case in root.iter("testcase"):
-                if case.find("failure") is not None or case.find("error") is not None:
+                problem = case.find("failure")
+                if problem is None:
+                    problem = case.find("error")
+                if problem is not None:
                     failed += 1
+                    failures.append((path, case, problem))
                 elif case.find("skipped") is not None or case.get("status") == "notrun":
                     skipped += 1
                 else:
                     passed += 1
+    # The failing cases, with the start of their message, so a CI log tail shows what broke.
+    for path, case, problem in failures:
+        text = (problem.get("message") or "") + "\n" + (problem.text or "")
+        lines = [ln for ln in text.strip().splitlines() if ln.strip()][:12]
+        print(f"FAILED {case.get('classname', '')}.{case.get('name', '')} ({path})")
+        for ln in lines:
+            print(f"    {ln[:200]}")
     line = f"{passed} passed, {failed} failed"
     if skipped:
         line += f", {skipped} skipped"
