@@ -14,9 +14,10 @@ base_frame: base_link     # child_frame_id of /sim/ground_truth
 
 physics:
   control_period: 0.0033  # [s] one control cycle: /joint_states period (Table 1 dt)
-  substeps: 3             # ODE steps per control cycle (3 x 1.1 ms)
+  substeps: 2             # ODE steps per control cycle (2 x 1.65 ms)
   gravity: 9.80665        # [m/s^2]
-  iterations: 50          # ODE quickstep iterations (DESIGN.md section 7)
+  solver: direct          # direct: dWorldStep (exact LCP); quickstep: dWorldQuickStep (iterative, below)
+  iterations: 50          # quickstep iterations (DESIGN.md section 7); unused by the direct solver
   sor: 1.3                # quickstep successive over-relaxation factor [-]
   erp: 0.2                # joint error reduction parameter [-]
   cfm: 1.0e-9             # joint constraint force mixing [-]
@@ -54,11 +55,12 @@ imu:
   filter_delay: 0.0039             # [s] DLPF group delay (92 Hz setting)
   mag_field: [0.0, 3.0e-5, -3.5e-5] # [T] Earth field in world (ENU: east, north, up), mid-latitude Japan
   mag_noise_std: 6.0e-7            # [T] magnetometer white noise per sample (AK8963: 0.6 uT/LSB)
+  mag_rate: 100.0                  # [Hz] AK8963 continuous mode 2; /imu/mag publishes each new sample
 
 # --- one-axis load cell at the handle (HX711), force along +x of loadcell_link ---
 loadcell:
   frame: loadcell_link
-  rate: 80.0              # [Hz] HX711 output data rate (80 or 10), sample-and-hold in between
+  rate: 80.0              # [Hz] HX711 output data rate (80 or 10); /loadcell/force publishes each new sample
   noise_std: 0.05         # [N] white noise per sample
 
 # --- the worker's hand on the handle ---

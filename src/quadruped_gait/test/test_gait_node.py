@@ -48,9 +48,16 @@ class GaitNodeTest(unittest.TestCase):
         with cls.lock:
             cls.sent.add(msg.header.stamp)
             cmd = cls.cmd
-        cls.js_pub.publish(msg)
-        if cmd is not None:
-            cls.cmd_pub.publish(cmd)
+        try:
+            cls.js_pub.publish(msg)
+            if cmd is not None:
+                cls.cmd_pub.publish(cmd)
+        except rospy.ROSException:
+            pass  # the test is shutting down: the timer fired after its topics were closed
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.timer.shutdown()
 
     @classmethod
     def on_targets(cls, msg):

@@ -1,5 +1,5 @@
-// Benchmark (not a test): cost of one simulator control step (3 physics substeps + servo, sensor,
-// human and fall models) against bare ODE substeps (collision + quickstep only) of the same model,
+// Benchmark (not a test): cost of one simulator control step (physics substeps + servo, sensor,
+// human and fall models) against bare ODE substeps (collision + ODE step only) of the same model,
 // standing on flat ground and on bumps. Prints median and p99 and the real-time factor on one core.
 // Usage: sim_benchmark URDF STANCE_YAML [seconds of simulated time per case, default 20], e.g.
 //   d=$(rospack find quadruped_description)
@@ -138,11 +138,16 @@ int main(int argc, char** argv)
         "per case\n",
         model.bodies().size(), model.joints().size(), model.totalMass(), 1e-6 * cfg.physics.control_period_ns,
         cfg.physics.substeps, seconds);
-    run("flat, 50 iterations", model, flat, cfg, seconds);
-    run("bumps 2 cm, 50 iterations", model, bumps, cfg, seconds);
-    SimConfig fast = cfg;
-    fast.physics.iterations = 20;
-    run("flat, 20 iterations", model, flat, fast, seconds);
+    run("flat, direct solver", model, flat, cfg, seconds);
+    run("bumps 2 cm, direct solver", model, bumps, cfg, seconds);
+    // DESIGN.md section 7's iterative solver, for comparison.
+    SimConfig quick = cfg;
+    quick.physics.solver = quadruped_sim::PhysicsConfig::Solver::kQuickStep;
+    quick.physics.substeps = 3;
+    quick.physics.control_period_ns -= quick.physics.control_period_ns % 3;
+    run("flat, quickstep 50 it, 3 substeps", model, flat, quick, seconds);
+    quick.physics.iterations = 20;
+    run("flat, quickstep 20 it, 3 substeps", model, flat, quick, seconds);
   }
   catch (const std::exception& e)
   {

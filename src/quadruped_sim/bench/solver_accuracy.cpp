@@ -4,7 +4,7 @@
 // Prints per N: the worst joint separation (hinge constraint drift), the standing trunk sag, the
 // RMS joint effort error and the trunk position error against the 400-iteration run, and the CPU
 // time per control step. Used to choose physics/iterations in sim.yaml.
-// Usage: solver_accuracy URDF STANCE_YAML [iterations ...], e.g.
+// Usage: solver_accuracy URDF STANCE_YAML [N[:W[:S]] | direct[::S] ...], e.g.
 //   d=$(rospack find quadruped_description)
 //   rosrun quadruped_sim solver_accuracy $d/urdf/quadruped.urdf $d/config/nominal_stance.yaml 20 30 50
 #include "quadruped_sim/simulator.h"
@@ -57,6 +57,15 @@ struct Trace
   double law_error = 0.0;       // [N m] worst |effort - b Kp (goal - q)| while standing (last 0.5 s)
 };
 
+std::string solverLabel(int iterations, double sor)
+{
+  if (iterations <= 0)
+    return "direct (dWorldStep),";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%d it, SOR %.2f,", iterations, sor);
+  return buf;
+}
+
 // Worst distance between where the parent says a hinge is and where the child is (ODE constraint drift).
 double separation(const Simulator& sim)
 {
@@ -73,7 +82,10 @@ Trace runTrial(const RobotModel& model, const std::vector<double>& stance, int i
 {
   SimConfig cfg;
   cfg.initial.joints = stance;
-  cfg.physics.iterations = iterations;
+  if (iterations > 0)
+    cfg.physics.iterations = iterations;
+  else
+    cfg.physics.solver = quadruped_sim::PhysicsConfig::Solver::kDirect;
   if (sor > 0.0)
     cfg.physics.sor = sor;
   if (substeps > 0)
@@ -140,7 +152,7 @@ int main(int argc, char** argv)
 {
   if (argc < 3)
   {
-    std::fprintf(stderr, "usage: solver_accuracy URDF STANCE_YAML [iterations ...]\n");
+    std::fprintf(stderr, "usage: solver_accuracy URDF STANCE_YAML [N[:W[:S]] | direct[::S] ...]\n");
     return 2;
   }
   try
@@ -150,7 +162,8 @@ int main(int argc, char** argv)
     for (const auto& [name, angle] : YAML::LoadFile(argv[2]).as<std::map<std::string, double>>())
       if (model.jointIndex(name) >= 0)
         stance[model.jointIndex(name)] = angle;
-    // Each argument: N[:W[:S]] (iterations, SOR factor, substeps per control period; default the SimConfig's).
+    // Each argument: N[:W[:S]] (quickstep iterations, SOR factor, substeps per control period; default the
+    // SimConfig's), or direct[::S] for ODE's exact solver (dWorldStep).
     struct Case
     {
       int n;
@@ -165,7 +178,7 @@ int main(int argc, char** argv)
       std::getline(a, n, ':');
       std::getline(a, w, ':');
       std::getline(a, sub, ':');
-      counts.push_back({std::stoi(n), w.empty() ? -1.0 : std::stod(w), sub.empty() ? -1 : std::stoi(sub)});
+      counts.push_back({n == "direct" ? 0 : std::stoi(n), w.empty() ? -1.0 : std::stod(w), sub.empty() ? -1 : std::stoi(sub)});
     }
     if (counts.empty())
       for (int n : {10, 20, 30, 40, 50, 100})
@@ -194,11 +207,11 @@ int main(int argc, char** argv)
       for (std::size_t k = 0; k < t.trunk.size(); ++k)
         dp_max = std::max(dp_max, (t.trunk[k] - ref.trunk[k]).norm());
       std::printf(
-          "%3d iterations, SOR %.2f, %d substeps: CPU %6.1f us/control step (RTF %5.1f) | joint separation max %6.3f "
+          "%-20s %d substeps: CPU %6.1f us/control step (RTF %5.1f) | joint separation max %6.3f "
           "mm | standing "
           "height %+7.3f mm vs ref | standing effort RMS error %.4f N m (RMS effort %.3f) | trunk position error max "
           "%6.2f mm | at rest: accel jitter %.4f m/s^2, effort - servo law %.4f N m\n",
-          n, sor > 0.0 ? sor : SimConfig().physics.sor, substeps > 0 ? substeps : SimConfig().physics.substeps,
+          solverLabel(n, sor > 0.0 ? sor : SimConfig().physics.sor).c_str(), substeps > 0 ? substeps : SimConfig().physics.substeps,
           1e6 * t.cpu_per_step, 1e-9 * SimConfig().physics.control_period_ns / t.cpu_per_step, 1e3 * t.max_separation,
           1e3 * (t.stand_height - ref.stand_height), std::sqrt(e2 / cnt), std::sqrt(e2_ref / cnt), 1e3 * dp_max,
           t.rest_accel_std, t.law_error);

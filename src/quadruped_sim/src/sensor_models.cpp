@@ -25,6 +25,8 @@ ImuModel::ImuModel(const ImuConfig& c) : c_(c)
   requireNonNegative(c.accel_bias_initial_std, "imu/accel_bias_initial_std");
   requireNonNegative(c.filter_delay, "imu/filter_delay");
   requireNonNegative(c.mag_noise_std, "imu/mag_noise_std");
+  if (!std::isfinite(c.mag_rate) || c.mag_rate <= 0.0)
+    throw std::invalid_argument("imu/mag_rate must be > 0");
   if (!c.mag_field_world.allFinite())
     throw std::invalid_argument("imu/mag_field must be finite");
   gyro_lp_.setZero();
@@ -37,6 +39,8 @@ void ImuModel::reset(Rng& rng)
 {
   n_.reset();
   primed_ = false;
+  mag_due_ = 0.0;
+  mag_fresh_ = false;
   for (int i = 0; i < 3; ++i)
   {
     gyro_bias_(i) = c_.gyro_bias_initial_std * n_(rng);
@@ -75,14 +79,22 @@ const ImuSample& ImuModel::update(double dt, const Eigen::Vector3d& gyro, const 
   const double sa = accelStd(dt);
   const double wg = c_.gyro_bias_random_walk * std::sqrt(dt);
   const double wa = c_.accel_bias_random_walk * std::sqrt(dt);
-  const Eigen::Vector3d mag = world_to_imu * c_.mag_field_world;
   for (int i = 0; i < 3; ++i)
   {
     gyro_bias_(i) += wg * n_(rng);
     accel_bias_(i) += wa * n_(rng);
     out_.angular_velocity(i) = gyro_lp_(i) + gyro_bias_(i) + sg * n_(rng);
     out_.linear_acceleration(i) = accel_lp_(i) + accel_bias_(i) + sa * n_(rng);
-    out_.magnetic_field(i) = mag(i) + c_.mag_noise_std * n_(rng);
+  }
+  // The magnetometer has its own, slower sample clock; between samples the last value is held.
+  mag_due_ -= dt;
+  mag_fresh_ = mag_due_ <= 1e-12;
+  if (mag_fresh_)
+  {
+    const Eigen::Vector3d mag = world_to_imu * c_.mag_field_world;
+    for (int i = 0; i < 3; ++i)
+      out_.magnetic_field(i) = mag(i) + c_.mag_noise_std * n_(rng);
+    mag_due_ = std::max(mag_due_ + 1.0 / c_.mag_rate, 0.0);
   }
   return out_;
 }
@@ -99,11 +111,13 @@ void LoadCellModel::reset()
   n_.reset();
   next_sample_ = 0.0;
   value_ = 0.0;
+  fresh_ = false;
 }
 
 double LoadCellModel::update(double t, double true_force, Rng& rng)
 {
-  if (t + 1e-12 >= next_sample_)
+  fresh_ = t + 1e-12 >= next_sample_;
+  if (fresh_)
   {
     value_ = true_force + c_.noise_std * n_(rng);
     // Keep the sample grid fixed (no drift) but never schedule in the past after a long gap.

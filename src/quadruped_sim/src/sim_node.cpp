@@ -147,6 +147,12 @@ private:
     if (p.substeps >= 1)
       p.control_period_ns -= p.control_period_ns % p.substeps;  // whole ns per substep
     pnh_.param("physics/gravity", p.gravity, p.gravity);
+    std::string solver = "quickstep";
+    pnh_.param("physics/solver", solver, solver);
+    if (solver == "direct")
+      p.solver = PhysicsConfig::Solver::kDirect;
+    else if (solver != "quickstep")
+      throw std::invalid_argument("~physics/solver must be 'direct' or 'quickstep', not '" + solver + "'");
     pnh_.param("physics/iterations", p.iterations, p.iterations);
     pnh_.param("physics/sor", p.sor, p.sor);
     pnh_.param("physics/erp", p.erp, p.erp);
@@ -179,6 +185,7 @@ private:
     pnh_.param("imu/accel_bias_initial_std", i.accel_bias_initial_std, i.accel_bias_initial_std);
     pnh_.param("imu/filter_delay", i.filter_delay, i.filter_delay);
     pnh_.param("imu/mag_noise_std", i.mag_noise_std, i.mag_noise_std);
+    pnh_.param("imu/mag_rate", i.mag_rate, i.mag_rate);
     i.mag_field_world = vectorParam(pnh_, "imu/mag_field", i.mag_field_world);
     pnh_.param("imu/frame", c.imu_frame, c.imu_frame);
 
@@ -294,15 +301,21 @@ private:
     imu_msg_.linear_acceleration.y = s.linear_acceleration.y();
     imu_msg_.linear_acceleration.z = s.linear_acceleration.z();
     imu_pub_.publish(imu_msg_);
-    mag_msg_.header.stamp = stamp;
-    mag_msg_.magnetic_field.x = s.magnetic_field.x();
-    mag_msg_.magnetic_field.y = s.magnetic_field.y();
-    mag_msg_.magnetic_field.z = s.magnetic_field.z();
-    mag_pub_.publish(mag_msg_);
-
-    force_msg_.header.stamp = stamp;
-    force_msg_.wrench.force.x = sim_->loadcellForce();
-    force_pub_.publish(force_msg_);
+    // The magnetometer (100 Hz) and the HX711 (80 Hz) publish their own samples only, like their drivers.
+    if (sim_->magFresh())
+    {
+      mag_msg_.header.stamp = stamp;
+      mag_msg_.magnetic_field.x = s.magnetic_field.x();
+      mag_msg_.magnetic_field.y = s.magnetic_field.y();
+      mag_msg_.magnetic_field.z = s.magnetic_field.z();
+      mag_pub_.publish(mag_msg_);
+    }
+    if (sim_->loadcellFresh())
+    {
+      force_msg_.header.stamp = stamp;
+      force_msg_.wrench.force.x = sim_->loadcellForce();
+      force_pub_.publish(force_msg_);
+    }
 
     const GroundTruth& g = sim_->groundTruth();
     truth_msg_.header.stamp = stamp;

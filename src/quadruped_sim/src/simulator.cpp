@@ -538,6 +538,14 @@ void Simulator::servoUpdate(double /*t*/)
   }
 }
 
+void Simulator::worldStep(double dt)
+{
+  if (config_.physics.solver == PhysicsConfig::Solver::kDirect)
+    dWorldStep(ode_->world, dt);
+  else
+    dWorldQuickStep(ode_->world, dt);
+}
+
 void Simulator::substep(double t, double dt)
 {
   Ode& o = *ode_;
@@ -580,7 +588,7 @@ void Simulator::substep(double t, double dt)
   o.trunk_contact = false;
   o.max_penetration = 0.0;
   dSpaceCollide(o.space, &o, &Ode::nearCallback);
-  dWorldQuickStep(o.world, dt);
+  worldStep(dt);
   dJointGroupEmpty(o.contacts);
   trunk_contact_ = trunk_contact_ || o.trunk_contact;
   max_penetration_ = o.max_penetration;
@@ -592,7 +600,7 @@ void Simulator::stepPhysicsOnly()
   const double dt = 1e-9 * static_cast<double>(config_.physics.control_period_ns / config_.physics.substeps);
   dRandSetSeed(ode_rand_);
   dSpaceCollide(o.space, &o, &Ode::nearCallback);
-  dWorldQuickStep(o.world, dt);
+  worldStep(dt);
   dJointGroupEmpty(o.contacts);
   ode_rand_ = dRandGetSeed();
 }

@@ -351,6 +351,7 @@ TEST(LoadCell, ConstantForceModeReadsThatForce)
   Simulator sim(model(), Terrain(TerrainConfig()), c);
   std::vector<double> f;
   std::set<double> distinct;
+  int fresh = 0;
   for (int k = 0; k < 909; ++k)  // 3 s
   {
     sim.step();
@@ -358,6 +359,7 @@ TEST(LoadCell, ConstantForceModeReadsThatForce)
     {
       f.push_back(sim.loadcellForce());
       distinct.insert(sim.loadcellForce());
+      fresh += sim.loadcellFresh() ? 1 : 0;
     }
   }
   const MeanStd s = meanStd(f);
@@ -365,6 +367,30 @@ TEST(LoadCell, ConstantForceModeReadsThatForce)
   EXPECT_NEAR(s.std, 0.1, 0.03);
   // Sample-and-hold at 80 Hz: about 80 new values per second, not 300.
   EXPECT_NEAR(static_cast<double>(distinct.size()) / 2.9, 80.0, 3.0);
+  EXPECT_NEAR(static_cast<double>(fresh) / 2.9, 80.0, 1.0);
+}
+
+TEST(Imu, MagnetometerSamplesAtItsOwnRate)
+{
+  SimConfig c = airConfig();
+  c.imu.mag_rate = 100.0;
+  Simulator sim(model(), Terrain(TerrainConfig()), c);
+  int fresh = 0;
+  int held_but_changed = 0;
+  const int steps = 909;  // 3 s
+  for (int k = 0; k < steps; ++k)
+  {
+    const Eigen::Vector3d before = sim.imu().magnetic_field;
+    sim.step();
+    if (sim.magFresh())
+      ++fresh;
+    else if (sim.imu().magnetic_field != before)
+      ++held_but_changed;
+  }
+  EXPECT_NEAR(fresh / (steps * 0.0033), 100.0, 1.0);
+  EXPECT_EQ(held_but_changed, 0);  // held, not redrawn, between samples
+  c.imu.mag_rate = 0.0;
+  EXPECT_THROW(Simulator(model(), Terrain(TerrainConfig()), c), std::invalid_argument);
 }
 
 TEST(Human, WalkerPushesThroughTheSpring)

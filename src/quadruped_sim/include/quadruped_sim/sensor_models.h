@@ -27,6 +27,7 @@ struct ImuConfig
   double filter_delay = 0.0039;                                             // [s]
   Eigen::Vector3d mag_field_world = Eigen::Vector3d(0.0, 3.0e-5, -3.5e-5);  // [T] ENU
   double mag_noise_std = 6.0e-7;                                            // [T]
+  double mag_rate = 100.0;                                                  // [Hz] AK8963 continuous mode 2
 };
 
 struct ImuSample
@@ -49,6 +50,11 @@ public:
   {
     return out_;
   }
+  // True if the last update() took a new magnetometer sample (it runs at mag_rate, held in between).
+  bool magFresh() const
+  {
+    return mag_fresh_;
+  }
   // Standard deviation of one sample's white noise at sample period dt (what the covariances report).
   double gyroStd(double dt) const;
   double accelStd(double dt) const;
@@ -61,6 +67,8 @@ private:
   ImuConfig c_;
   std::normal_distribution<double> n_{0.0, 1.0};
   bool primed_ = false;
+  double mag_due_ = 0.0;  // [s] until the next magnetometer sample
+  bool mag_fresh_ = false;
   Eigen::Vector3d gyro_lp_, accel_lp_, gyro_bias_, accel_bias_;
   ImuSample out_;
 };
@@ -83,12 +91,18 @@ public:
   {
     return value_;
   }
+  // True if the last update() took a new sample.
+  bool fresh() const
+  {
+    return fresh_;
+  }
 
 private:
   LoadCellConfig c_;
   std::normal_distribution<double> n_{0.0, 1.0};
   double next_sample_ = 0.0;
   double value_ = 0.0;
+  bool fresh_ = false;
 };
 
 // The worker's hand on the handle.

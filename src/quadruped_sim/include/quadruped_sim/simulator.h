@@ -19,8 +19,16 @@ namespace quadruped_sim
 {
 struct PhysicsConfig
 {
+  // kQuickStep: dWorldQuickStep, iterative (SOR, `iterations`); kDirect: dWorldStep, ODE's exact (Dantzig LCP)
+  // solver, whose cost grows with the cube of the constraint rows but is fixed per step.
+  enum class Solver
+  {
+    kQuickStep,
+    kDirect
+  };
+  Solver solver = Solver::kDirect;
   std::int64_t control_period_ns = 3300000;  // [ns] one control cycle (DESIGN.md section 4)
-  int substeps = 3;                          // physics steps per control cycle
+  int substeps = 2;                          // physics steps per control cycle
   double gravity = 9.80665;                  // [m/s^2]
   int iterations = 50;                       // ODE quickstep iterations
   double sor = 1.3;                          // quickstep over-relaxation
@@ -175,6 +183,15 @@ public:
   {
     return loadcell_model_.value();
   }
+  // Whether the last step took a new load-cell / magnetometer sample (the drivers publish only those).
+  bool loadcellFresh() const
+  {
+    return loadcell_model_.fresh();
+  }
+  bool magFresh() const
+  {
+    return imu_model_.magFresh();
+  }
   double trueHandleForce() const
   {
     return handle_force_;
@@ -221,6 +238,7 @@ private:
   void destroy();
   void servoUpdate(double t);
   void substep(double t, double dt);
+  void worldStep(double dt);
   void sense(double dt);
 
   RobotModel model_;
