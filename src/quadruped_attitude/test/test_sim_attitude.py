@@ -162,20 +162,17 @@ class SimAttitude(unittest.TestCase):
         req = ApplyWrenchRequest()
         req.wrench.torque.z = rospy.get_param("~torque", 3.6)  # [N m] about world z
         req.duration = rospy.get_param("~pulse_duration", 0.3)  # [s]
-        # Apply it at the same point of the gait cycle every run (the feet's grip depends on the phase).
-        cmd = Twist()
-        cmd.linear.x = 0.1
-        last = self.state.phase
-        wall_end = time.monotonic() + 30.0
-        while time.monotonic() < wall_end:
-            self.pub.publish(cmd)
-            phase = self.state.phase
-            if phase < last:
-                break
-            last = phase
-            time.sleep(0.001)
-        t_pulse = rospy.Time.now().to_sec()
+        # Apply it at the same point of the gait cycle every run (the feet's grip depends on the phase):
+        # at a start of the cycle, scheduled in sim time far enough ahead for the request to arrive first.
+        # 1 ms early, so that float rounding cannot move it to another physics step.
+        st = self.state
+        boundary = st.header.stamp.to_sec() + (1.0 - st.phase) * st.period
+        while boundary < rospy.Time.now().to_sec() + 0.5:
+            boundary += st.period
+        t_pulse = boundary - 0.001
+        req.start = rospy.Time.from_sec(t_pulse)
         self.assertTrue(rospy.ServiceProxy("sim/apply_wrench", ApplyWrench)(req).success)
+        self.sleep_sim(t_pulse - rospy.Time.now().to_sec(), 0.1, 0.0)
         self.sleep_sim(req.duration + 4.0, 0.1, 0.0)
         t_end = rospy.Time.now().to_sec()
         with self.lock:

@@ -13,6 +13,7 @@
   <param name="robot_description" textfile="$(find quadruped_description)/urdf/quadruped.urdf"/>
 
   <node name="sim_node" pkg="quadruped_sim" type="sim_node" output="screen" required="true">
+    <rosparam command="load" file="$(find quadruped_bringup)/config/sim.yaml"/>
     <param name="lockstep" value="true"/>
     <param name="real_time_factor" value="0.0"/>
     <param name="physics/seed" value="$(arg seed)"/>

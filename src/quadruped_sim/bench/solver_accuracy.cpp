@@ -178,7 +178,8 @@ int main(int argc, char** argv)
       std::getline(a, n, ':');
       std::getline(a, w, ':');
       std::getline(a, sub, ':');
-      counts.push_back({n == "direct" ? 0 : std::stoi(n), w.empty() ? -1.0 : std::stod(w), sub.empty() ? -1 : std::stoi(sub)});
+      counts.push_back(
+          {n == "direct" ? 0 : std::stoi(n), w.empty() ? -1.0 : std::stod(w), sub.empty() ? -1 : std::stoi(sub)});
     }
     if (counts.empty())
       for (int n : {10, 20, 30, 40, 50, 100})
@@ -211,8 +212,9 @@ int main(int argc, char** argv)
           "mm | standing "
           "height %+7.3f mm vs ref | standing effort RMS error %.4f N m (RMS effort %.3f) | trunk position error max "
           "%6.2f mm | at rest: accel jitter %.4f m/s^2, effort - servo law %.4f N m\n",
-          solverLabel(n, sor > 0.0 ? sor : SimConfig().physics.sor).c_str(), substeps > 0 ? substeps : SimConfig().physics.substeps,
-          1e6 * t.cpu_per_step, 1e-9 * SimConfig().physics.control_period_ns / t.cpu_per_step, 1e3 * t.max_separation,
+          solverLabel(n, sor > 0.0 ? sor : SimConfig().physics.sor).c_str(),
+          substeps > 0 ? substeps : SimConfig().physics.substeps, 1e6 * t.cpu_per_step,
+          1e-9 * SimConfig().physics.control_period_ns / t.cpu_per_step, 1e3 * t.max_separation,
           1e3 * (t.stand_height - ref.stand_height), std::sqrt(e2 / cnt), std::sqrt(e2_ref / cnt), 1e3 * dp_max,
           t.rest_accel_std, t.law_error);
     }

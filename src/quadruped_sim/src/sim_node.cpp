@@ -426,7 +426,8 @@ private:
     try
     {
       sim_->applyWrench(Eigen::Vector3d(w.force.x, w.force.y, w.force.z),
-                        Eigen::Vector3d(w.torque.x, w.torque.y, w.torque.z), req.duration);
+                        Eigen::Vector3d(w.torque.x, w.torque.y, w.torque.z), req.duration,
+                        static_cast<std::int64_t>(req.start.toNSec()));
       res.success = true;
       res.message = "applied";
     }

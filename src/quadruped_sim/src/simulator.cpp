@@ -405,6 +405,7 @@ void Simulator::reset()
   queue_head_ = queue_size_ = 0;
   wrench_force_.setZero();
   wrench_torque_.setZero();
+  wrench_start_ns_ = 0;
   wrench_end_ns_ = 0;
   handle_force_ = 0.0;
   fallen_ = trunk_contact_ = false;
@@ -482,13 +483,15 @@ void Simulator::setTorqueEnabled(bool on)
   }
 }
 
-void Simulator::applyWrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration)
+void Simulator::applyWrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration,
+                            std::int64_t start_ns)
 {
   if (!force.allFinite() || !torque.allFinite() || !std::isfinite(duration) || duration < 0.0)
     throw std::invalid_argument("applyWrench: force, torque and duration must be finite, duration >= 0");
   wrench_force_ = force;
   wrench_torque_ = torque;
-  wrench_end_ns_ = time_ns_ + static_cast<std::int64_t>(std::llround(duration * 1e9));
+  wrench_start_ns_ = std::max(start_ns, time_ns_);
+  wrench_end_ns_ = wrench_start_ns_ + static_cast<std::int64_t>(std::llround(duration * 1e9));
 }
 
 void Simulator::setExternalJointTorque(int joint, double torque)
@@ -562,7 +565,7 @@ void Simulator::substep(double t, double dt)
     dBodyAddTorque(o.bodies[js.child_body], tau * a[0], tau * a[1], tau * a[2]);
     dBodyAddTorque(o.bodies[js.parent_body], -tau * a[0], -tau * a[1], -tau * a[2]);
   }
-  if (time_ns_ < wrench_end_ns_)
+  if (time_ns_ >= wrench_start_ns_ && time_ns_ < wrench_end_ns_)
   {
     dBodyAddForce(o.bodies[0], wrench_force_.x(), wrench_force_.y(), wrench_force_.z());
     dBodyAddTorque(o.bodies[0], wrench_torque_.x(), wrench_torque_.y(), wrench_torque_.z());

@@ -505,6 +505,29 @@ TEST(Disturbance, YawTorqueTurnsCounterClockwise)
   EXPECT_GT(std::atan2(r(1, 0), r(0, 0)), 0.005);
 }
 
+// A pulse scheduled in sim time starts on the physics step of its start time, not when it is requested.
+TEST(Disturbance, ScheduledPulseStartsAtItsSimTime)
+{
+  Simulator sim(model(), Terrain(TerrainConfig()), standingConfig(model()));
+  for (int k = 0; k < 150; ++k)
+    sim.step();
+  const std::int64_t start_ns = sim.timeNs() + 200000000;  // in 0.2 s
+  sim.applyWrench(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 6.0), 0.3, start_ns);
+  double rate_before = 0.0, rate_during = 0.0;
+  while (sim.timeNs() < start_ns + 300000000)
+  {
+    const bool before = sim.timeNs() < start_ns;
+    sim.step();
+    (before ? rate_before : rate_during) = std::max(before ? rate_before : rate_during, sim.groundTruth().angular.z());
+  }
+  EXPECT_LT(rate_before, 1e-3);
+  EXPECT_GT(rate_during, 0.05);
+  // The wrench ends after its duration: the robot stops turning.
+  for (int k = 0; k < 300; ++k)
+    sim.step();
+  EXPECT_LT(std::abs(sim.groundTruth().angular.z()), 0.01);
+}
+
 // /joint_states effort is the motor torque: at rest it equals the servo law b Kp (goal - q) of the
 // implicit motor row, and the stance knees carry a few tenths of N m.
 TEST(Servo, EffortIsTheMotorTorque)

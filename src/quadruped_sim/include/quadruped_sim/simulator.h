@@ -118,7 +118,9 @@ public:
     return torque_on_;
   }
   // Force [N] and torque [N m] (world axes) on base_link's centre of mass for `duration` seconds from now.
-  void applyWrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration);
+  // From sim time start_ns (at once if not in the future) for `duration` seconds.
+  void applyWrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration,
+                   std::int64_t start_ns = 0);
   // Test hook: external torque [N m] about joint j's axis, on the child (reaction on the parent), until changed.
   void setExternalJointTorque(int joint, double torque);
 
@@ -266,6 +268,7 @@ private:
   bool torque_on_ = true;
   Eigen::Vector3d wrench_force_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d wrench_torque_ = Eigen::Vector3d::Zero();
+  std::int64_t wrench_start_ns_ = 0;
   std::int64_t wrench_end_ns_ = 0;
   double handle_force_ = 0.0;
   Eigen::Vector3d imu_vel_prev_ = Eigen::Vector3d::Zero();
