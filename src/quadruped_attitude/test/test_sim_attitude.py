@@ -160,7 +160,7 @@ class SimAttitude(unittest.TestCase):
         yaw_before = wrap(theta_ref - offset)  # theta_ref in world yaw
         rospy.wait_for_service("sim/apply_wrench", 10.0)
         req = ApplyWrenchRequest()
-        req.wrench.torque.z = rospy.get_param("~torque", 3.6)  # [N m] about world z
+        req.wrench.torque.z = rospy.get_param("~torque", 3.2)  # [N m] about world z
         req.duration = rospy.get_param("~pulse_duration", 0.3)  # [s]
         # Apply it at the same point of the gait cycle every run (the feet's grip depends on the phase):
         # at a start of the cycle, scheduled in sim time far enough ahead for the request to arrive first.
@@ -203,16 +203,17 @@ class SimAttitude(unittest.TestCase):
         print("gait state at the end: heading %.4f heading_ref %.4f active %s yaw_rate_demand %.3f (theta_ref before %.4f)"
               % (st.heading, st.heading_ref, st.heading_correction_active, st.yaw_rate_demand, theta_ref))
         self.assertFalse(self.fallen, "the robot fell")
-        # The disturbance turns the robot by 20-30 deg. Stick-slip of the feet spreads the
-        # open-loop turn of the same pulse between runs (28-39 deg seen): at least 20, at most 45.
+        # The disturbance turns the robot by 20-30 deg (the pulse starts at the same sim time and
+        # phase every run; 24-25.5 deg seen with 3.2 N m for 0.3 s, with correction on and off).
         self.assertGreater(peak, math.radians(20.0), "the pulse turned the robot less than 20 deg")
-        self.assertLess(peak, math.radians(45.0), "the pulse turned the robot more than 45 deg")
+        self.assertLess(peak, math.radians(30.0), "the pulse turned the robot more than 30 deg")
         self.assertLess(est_err, math.radians(2.0), "the filter did not follow the pulse")
         if correction:
             self.assertIsNotNone(settle, "heading never returned within 3 deg")
             self.assertLessEqual(settle, 3.0)
         else:
-            self.assertGreater(abs(final), math.radians(15.0), "without correction the heading should stay off")
+            # Stays far outside the 3 deg band the correction returns to (17-18 deg seen after 4 s).
+            self.assertGreater(abs(final), math.radians(10.0), "without correction the heading should stay off")
 
 
 if __name__ == "__main__":

@@ -14,9 +14,11 @@ base_frame: base_link     # child_frame_id of /sim/ground_truth
 
 physics:
   control_period: 0.0033  # [s] one control cycle: /joint_states period (Table 1 dt)
-  substeps: 2             # ODE steps per control cycle (2 x 1.65 ms)
+  substeps: 2             # ODE steps per control cycle (2 x 1.65 ms; quickstep wants 3 x 1.1 ms)
   gravity: 9.80665        # [m/s^2]
-  solver: direct          # direct: dWorldStep (exact LCP); quickstep: dWorldQuickStep (iterative, below)
+  # direct: dWorldStep (exact LCP, 100x closer to a converged solve than 50 quickstep iterations at the
+  # same CPU cost, no jitter at rest); quickstep: dWorldQuickStep (iterative, below). See quadruped_sim README.
+  solver: direct
   iterations: 50          # quickstep iterations (DESIGN.md section 7); unused by the direct solver
   sor: 1.3                # quickstep successive over-relaxation factor [-]
   erp: 0.2                # joint error reduction parameter [-]

@@ -5,7 +5,7 @@
   <arg name="mode" doc="accuracy (60 s trot with turns) or fig7 (yaw torque pulse while walking straight)"/>
   <arg name="heading_correction" default="true"/>
   <arg name="seed" default="1"/>
-  <arg name="torque" default="3.75" doc="fig7: yaw torque of the pulse [N m] (turns the robot 20-30 deg with correction on)"/>
+  <arg name="torque" default="3.2" doc="fig7: yaw torque of the pulse [N m] (turns the robot about 25 deg, on and off)"/>
   <arg name="pulse_duration" default="0.3" doc="fig7: duration of the pulse [s]"/>
   <arg name="time_limit" default="900.0"/>
 

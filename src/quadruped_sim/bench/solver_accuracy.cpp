@@ -1,12 +1,14 @@
-// Benchmark (not a test): how far the quickstep solution at N iterations is from a converged one
-// (400 iterations), on the same scripted trial: 2 s standing on flat ground, then 4 s of trotting
-// in place (diagonal legs lift alternately, hip pitch and knee +-0.3 rad at 1.5 Hz).
-// Prints per N: the worst joint separation (hinge constraint drift), the standing trunk sag, the
-// RMS joint effort error and the trunk position error against the 400-iteration run, and the CPU
-// time per control step. Used to choose physics/iterations in sim.yaml.
+// Benchmark (not a test): how far a solver setting (ODE's direct solver, or quickstep at N
+// iterations) is from a converged solution (400 quickstep iterations, 3 substeps), on the same
+// scripted trial: 2 s standing on flat ground, then 4 s of trotting in place (diagonal legs lift
+// alternately, hip pitch and knee +-0.3 rad at 1.5 Hz). Prints per setting: the worst joint
+// separation (hinge constraint drift), the standing trunk sag, the RMS joint effort error and the
+// trunk position error against the reference, and the CPU time per control step. Used to choose
+// physics/solver, substeps and iterations in sim.yaml.
 // Usage: solver_accuracy URDF STANCE_YAML [N[:W[:S]] | direct[::S] ...], e.g.
 //   d=$(rospack find quadruped_description)
-//   rosrun quadruped_sim solver_accuracy $d/urdf/quadruped.urdf $d/config/nominal_stance.yaml 20 30 50
+//   u=$d/urdf/quadruped.urdf; n=$d/config/nominal_stance.yaml
+//   rosrun quadruped_sim solver_accuracy $u $n direct::2 50:1.3:3 30:1.3:3
 #include "quadruped_sim/simulator.h"
 
 #include <time.h>
@@ -82,14 +84,17 @@ Trace runTrial(const RobotModel& model, const std::vector<double>& stance, int i
 {
   SimConfig cfg;
   cfg.initial.joints = stance;
+  using Solver = quadruped_sim::PhysicsConfig::Solver;
+  cfg.physics.solver = iterations > 0 ? Solver::kQuickStep : Solver::kDirect;
   if (iterations > 0)
     cfg.physics.iterations = iterations;
-  else
-    cfg.physics.solver = quadruped_sim::PhysicsConfig::Solver::kDirect;
   if (sor > 0.0)
     cfg.physics.sor = sor;
   if (substeps > 0)
+  {
     cfg.physics.substeps = substeps;
+    cfg.physics.control_period_ns -= cfg.physics.control_period_ns % substeps;
+  }
   Simulator sim(model, Terrain(TerrainConfig()), cfg);
   const double dt = 1e-9 * cfg.physics.control_period_ns;
   const int stand = static_cast<int>(2.0 / dt);
@@ -184,9 +189,10 @@ int main(int argc, char** argv)
     if (counts.empty())
       for (int n : {10, 20, 30, 40, 50, 100})
         counts.push_back({n, -1.0, -1});
-    const Trace ref = runTrial(model, stance, 400, -1.0, -1);
+    const Trace ref = runTrial(model, stance, 400, -1.0, 3);
     std::printf(
-        "reference 400 iterations: standing trunk height %.5f m, joint separation max %.3f mm, at rest: accel "
+        "reference 400 quickstep iterations, 3 substeps: standing trunk height %.5f m, joint separation max %.3f mm, "
+        "at rest: accel "
         "jitter %.4f m/s^2, effort - servo law %.4f N m\n",
         ref.stand_height, 1e3 * ref.max_separation, ref.rest_accel_std, ref.law_error);
     for (const auto& [n, sor, substeps] : counts)
