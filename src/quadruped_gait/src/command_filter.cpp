@@ -66,8 +66,10 @@ bool CommandFilter::setCommand(double t, double vx, double vy, double wz)
 
 bool CommandFilter::timedOut(double t) const
 {
-  // A command from the future (time jumped back, e.g. simulator reset) counts as stale too.
-  return !have_cmd_ || t - t_cmd_ > timeout_ || t < t_cmd_;
+  // Commands are timed on arrival, updates by their /joint_states stamp, so a command a little newer than
+  // the update is normal (it arrived while that /joint_states waited in the queue). Only a jump back by
+  // more than the timeout (simulator reset) makes the command stale.
+  return !have_cmd_ || t - t_cmd_ > timeout_ || t_cmd_ - t > timeout_;
 }
 
 PlanarTwist CommandFilter::target(double t) const

@@ -60,7 +60,11 @@ TEST(CommandFilter, TimeoutStops)
   EXPECT_DOUBLE_EQ(f.target(1.4).v.x(), 0.1);
   EXPECT_TRUE(f.timedOut(1.51));
   EXPECT_TRUE(f.target(1.51).isZero());
-  EXPECT_TRUE(f.timedOut(0.5));  // time jumped back (simulator reset): stale
+  EXPECT_TRUE(f.timedOut(0.2));  // time jumped back (simulator reset): stale
+  // An update stamped a little before the command's arrival (queued /joint_states) keeps the command.
+  f.setCommand(2.0, 0.1, 0.0, 0.0);
+  EXPECT_FALSE(f.timedOut(1.99));
+  EXPECT_DOUBLE_EQ(f.target(1.99).v.x(), 0.1);
 }
 
 TEST(CommandFilter, RejectsNonFiniteAndHoldsLastValid)
