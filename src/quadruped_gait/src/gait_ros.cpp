@@ -1,10 +1,6 @@
 #include "quadruped_gait/gait_ros.h"
 
-#include <nav_msgs/Odometry.h>
-#include <quadruped_msgs/FootTargets.h>
-#include <quadruped_msgs/GaitState.h>
 #include <urdf/model.h>
-#include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -290,7 +286,7 @@ bool GaitRos::extractJoints(const sensor_msgs::JointState& msg, LegJoints& joint
 void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
 {
   const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
-  std::optional<FootTargets> targets;
+  CycleMessages messages;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     LegJoints joints;
@@ -301,23 +297,24 @@ void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
       ROS_WARN_THROTTLE(5.0, "gait: /joint_states lacks some of the 12 leg joints; lift-off uses the last targets");
     }
     last_t_ = stamp.toSec();
-    targets = gait_->update(last_t_, complete ? &joints : nullptr);
+    const std::optional<FootTargets> targets = gait_->update(last_t_, complete ? &joints : nullptr);
     if (!targets)
     {
       return;
     }
-    publish(stamp, *targets);
+    buildMessages(stamp, *targets, messages);
   }
+  publish(messages);
   rate_->tick();
   diagnostics_.update();
 }
 
-void GaitRos::publish(const ros::Time& stamp, const FootTargets& targets)
+void GaitRos::buildMessages(const ros::Time& stamp, const FootTargets& targets, CycleMessages& m)
 {
-  quadruped_msgs::FootTargets out;
+  quadruped_msgs::FootTargets& out = m.targets;
   out.header.stamp = stamp;
   out.header.frame_id = base_frame_;
-  quadruped_msgs::GaitState state;
+  quadruped_msgs::GaitState& state = m.state;
   state.header.stamp = stamp;
   state.gait = gait_->phaseGenerator().pattern().name;
   state.mode = modeName(gait_->mode());
@@ -346,11 +343,9 @@ void GaitRos::publish(const ros::Time& stamp, const FootTargets& targets)
   state.heading_ref = gait_->heading().thetaRef();
   state.heading = gait_->heading().theta();
   state.heading_correction_active = gait_->heading().active();
-  targets_pub_.publish(out);
-  state_pub_.publish(state);
 
   const GaitOdometry& o = gait_->odometry();
-  nav_msgs::Odometry odom;
+  nav_msgs::Odometry& odom = m.odom;
   odom.header.stamp = stamp;
   odom.header.frame_id = odom_frame_;
   odom.child_frame_id = base_frame_;
@@ -368,26 +363,34 @@ void GaitRos::publish(const ros::Time& stamp, const FootTargets& targets)
   odom.twist.covariance[0] = odom.twist.covariance[7] = 0.0025;
   odom.twist.covariance[14] = odom.twist.covariance[21] = odom.twist.covariance[28] = 1e6;
   odom.twist.covariance[35] = 0.01;
-  odom_pub_.publish(odom);
-  if (publish_tf_)
-  {
-    geometry_msgs::TransformStamped tf;
-    tf.header = odom.header;
-    tf.child_frame_id = base_frame_;
-    tf.transform.translation.x = o.position().x();
-    tf.transform.translation.y = o.position().y();
-    tf.transform.rotation = odom.pose.pose.orientation;
-    tf_.sendTransform(tf);
-  }
   if (marker_period_ > 0.0 && marker_pub_.getNumSubscribers() > 0 &&
       (stamp < last_marker_ || (stamp - last_marker_).toSec() >= marker_period_))
   {
     last_marker_ = stamp;
-    publishMarkers(stamp, targets);
+    m.markers = buildMarkers(stamp, targets);
   }
 }
 
-void GaitRos::publishMarkers(const ros::Time& stamp, const FootTargets& targets)
+void GaitRos::publish(const CycleMessages& m)
+{
+  targets_pub_.publish(m.targets);
+  state_pub_.publish(m.state);
+  odom_pub_.publish(m.odom);
+  if (publish_tf_)
+  {
+    geometry_msgs::TransformStamped tf;
+    tf.header = m.odom.header;
+    tf.child_frame_id = base_frame_;
+    tf.transform.translation.x = m.odom.pose.pose.position.x;
+    tf.transform.translation.y = m.odom.pose.pose.position.y;
+    tf.transform.rotation = m.odom.pose.pose.orientation;
+    tf_.sendTransform(tf);
+  }
+  if (m.markers)
+    marker_pub_.publish(*m.markers);
+}
+
+visualization_msgs::MarkerArray GaitRos::buildMarkers(const ros::Time& stamp, const FootTargets& targets) const
 {
   visualization_msgs::MarkerArray array;
   visualization_msgs::Marker feet;
@@ -442,7 +445,7 @@ void GaitRos::publishMarkers(const ros::Time& stamp, const FootTargets& targets)
     }
     array.markers.push_back(path);
   }
-  marker_pub_.publish(array);
+  return array;
 }
 
 void GaitRos::cmdVelCallback(const geometry_msgs::Twist::ConstPtr& msg)

@@ -346,6 +346,10 @@ LegKinematics::LegKinematics(const std::string& urdf_xml, const IkOptions& optio
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
   if (!model)
     throw std::invalid_argument("quadruped_ik: the robot description does not parse as URDF");
+  // KDL has no place for the root link's inertia (kdl_parser warns at every load); the leg chains need
+  // only the geometry, so drop it from this private copy of the model.
+  if (model->root_link_)
+    model->root_link_->inertial.reset();
   KDL::Tree tree;
   if (!kdl_parser::treeFromUrdfModel(*model, tree))
     throw std::invalid_argument("quadruped_ik: kdl_parser could not build a KDL tree from the URDF");

@@ -7,12 +7,16 @@
 #include <diagnostic_updater/update_functions.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <quadruped_msgs/FootTargets.h>
+#include <quadruped_msgs/GaitState.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <boost/thread/recursive_mutex.hpp>
 
@@ -20,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "quadruped_gait/GaitConfig.h"
@@ -53,8 +58,17 @@ private:
   void reconfigure(GaitConfig& config, uint32_t level);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   bool extractJoints(const sensor_msgs::JointState& msg, LegJoints& joints);
-  void publish(const ros::Time& stamp, const FootTargets& targets);
-  void publishMarkers(const ros::Time& stamp, const FootTargets& targets);
+  // One cycle's messages: built under the lock, published after it (publishing can block on slow links).
+  struct CycleMessages
+  {
+    quadruped_msgs::FootTargets targets;
+    quadruped_msgs::GaitState state;
+    nav_msgs::Odometry odom;
+    std::optional<visualization_msgs::MarkerArray> markers;
+  };
+  void buildMessages(const ros::Time& stamp, const FootTargets& targets, CycleMessages& out);
+  visualization_msgs::MarkerArray buildMarkers(const ros::Time& stamp, const FootTargets& targets) const;
+  void publish(const CycleMessages& messages);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
