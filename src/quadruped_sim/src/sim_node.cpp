@@ -20,6 +20,7 @@
 
 #include <Eigen/Geometry>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,15 @@ public:
     SimConfig c = readConfig(model);
     Terrain terrain(readTerrain());
     sim_ = std::make_unique<Simulator>(std::move(model), std::move(terrain), c);
+    const PhysicsConfig& p = c.physics;
+    std::ostringstream physics;
+    physics << (p.solver == PhysicsConfig::Solver::kDirect
+                    ? "direct solver"
+                    : "quickstep " + std::to_string(p.iterations) + " iterations")
+            << ", " << p.substeps << " substeps of " << 1e-6 * static_cast<double>(p.control_period_ns / p.substeps)
+            << " ms";
+    physics_summary_ = physics.str();
+    ROS_INFO("sim: %s", physics_summary_.c_str());
 
     pnh.param("lockstep", lockstep_, true);
     pnh.param("lockstep_timeout", lockstep_timeout_, 0.5);
@@ -147,11 +157,13 @@ private:
     if (p.substeps >= 1)
       p.control_period_ns -= p.control_period_ns % p.substeps;  // whole ns per substep
     pnh_.param("physics/gravity", p.gravity, p.gravity);
-    std::string solver = "quickstep";
+    std::string solver = p.solver == PhysicsConfig::Solver::kDirect ? "direct" : "quickstep";
     pnh_.param("physics/solver", solver, solver);
     if (solver == "direct")
       p.solver = PhysicsConfig::Solver::kDirect;
-    else if (solver != "quickstep")
+    else if (solver == "quickstep")
+      p.solver = PhysicsConfig::Solver::kQuickStep;
+    else
       throw std::invalid_argument("~physics/solver must be 'direct' or 'quickstep', not '" + solver + "'");
     pnh_.param("physics/iterations", p.iterations, p.iterations);
     pnh_.param("physics/sor", p.sor, p.sor);
@@ -458,6 +470,7 @@ private:
     stat.add("sim time [s]", sim_->time());
     stat.add("real-time factor", rtf);
     stat.add("mode", lockstep_ ? "lockstep" : "free-running");
+    stat.add("physics", physics_summary_);
     stat.add("controller connected", cmd_sub_.getNumPublishers() > 0);
     stat.add("missed deadlines", missed_);
     stat.add("commands", c.commands);
@@ -478,6 +491,7 @@ private:
   double lockstep_timeout_ = 0.5;
   double rtf_ = 1.0;
   std::string world_frame_, base_frame_;
+  std::string physics_summary_;  // solver and step, for the diagnostics
   ros::Publisher clock_pub_, joint_pub_, imu_pub_, mag_pub_, force_pub_, truth_pub_, fallen_pub_;
   ros::Subscriber cmd_sub_;
   ros::ServiceServer reset_srv_, torque_srv_, wrench_srv_;

@@ -128,6 +128,12 @@ class SimNodeTest(unittest.TestCase):
         t1 = self.last_clock
         self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 30.0), "sim stopped after a NaN command")
 
+    def test_5_reports_its_physics(self):
+        # physics/solver and physics/substeps reach the simulator (the launch file overrides sim.yaml's).
+        ok = wait(lambda: self.diag is not None and "physics" in self.diag, 30.0)
+        self.assertTrue(ok, self.diag)
+        self.assertEqual(self.diag["physics"], rospy.get_param("~expected_physics"))
+
 
 if __name__ == "__main__":
     rostest.rosrun("quadruped_sim", "sim_node_lockstep", SimNodeTest)
