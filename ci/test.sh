@@ -35,8 +35,9 @@ echo
 echo "===== catkin_test_results ====="
 results=$(catkin_test_results --all build 2>&1)
 verdict=$?
-# Only the files with problems and the summary: a CI log keeps the tail, and 60 clean lines hid the failure.
-echo "$results" | grep -E 'errors|failures|^Summary' | grep -v -E ': 0 tests, 0 errors, 0 failures, 0 skipped$' | tail -40
+# Only the files with problems ("N tests, N errors, N failures, ...") and the summary: a CI log keeps the
+# tail, and 60 clean lines ("N tests") hid the failure.
+echo "$results" | grep -E 'errors|failures|^Summary' | tail -40
 [ "$lint_status" -eq 0 ] || echo "lint found problems (see above)"
 extra=0
 [ "$run_status" -eq 0 ] || { echo "run_tests failed to build or run some tests (see above)"; extra=1; }

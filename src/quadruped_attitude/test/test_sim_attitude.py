@@ -159,19 +159,22 @@ class SimAttitude(unittest.TestCase):
         theta_ref = self.state.heading_ref
         yaw_before = wrap(theta_ref - offset)  # theta_ref in world yaw
         rospy.wait_for_service("sim/apply_wrench", 10.0)
+        apply_wrench = rospy.ServiceProxy("sim/apply_wrench", ApplyWrench)
         req = ApplyWrenchRequest()
         req.wrench.torque.z = rospy.get_param("~torque", 3.2)  # [N m] about world z
         req.duration = rospy.get_param("~pulse_duration", 0.3)  # [s]
         # Apply it at the same point of the gait cycle every run (the feet's grip depends on the phase):
-        # at a start of the cycle, scheduled in sim time far enough ahead for the request to arrive first.
-        # 1 ms early, so that float rounding cannot move it to another physics step.
+        # at a start of the cycle, scheduled in sim time two cycles ahead so that the request arrives first
+        # (the simulator refuses a start already past). 1 ms early, so that float rounding cannot move it to
+        # another physics step.
         st = self.state
         boundary = st.header.stamp.to_sec() + (1.0 - st.phase) * st.period
-        while boundary < rospy.Time.now().to_sec() + 0.5:
+        while boundary < rospy.Time.now().to_sec() + 2.0 * st.period:
             boundary += st.period
         t_pulse = boundary - 0.001
         req.start = rospy.Time.from_sec(t_pulse)
-        self.assertTrue(rospy.ServiceProxy("sim/apply_wrench", ApplyWrench)(req).success)
+        response = apply_wrench(req)
+        self.assertTrue(response.success, response.message)
         self.sleep_sim(t_pulse - rospy.Time.now().to_sec(), 0.1, 0.0)
         self.sleep_sim(req.duration + 4.0, 0.1, 0.0)
         t_end = rospy.Time.now().to_sec()
@@ -204,7 +207,7 @@ class SimAttitude(unittest.TestCase):
               % (st.heading, st.heading_ref, st.heading_correction_active, st.yaw_rate_demand, theta_ref))
         self.assertFalse(self.fallen, "the robot fell")
         # The disturbance turns the robot by 20-30 deg (the pulse starts at the same sim time and
-        # phase every run; 24-25.5 deg seen with 3.2 N m for 0.3 s, with correction on and off).
+        # phase every run; 23-26 deg seen with 3.2 N m for 0.3 s, with correction on and off).
         self.assertGreater(peak, math.radians(20.0), "the pulse turned the robot less than 20 deg")
         self.assertLess(peak, math.radians(30.0), "the pulse turned the robot more than 30 deg")
         self.assertLess(est_err, math.radians(2.0), "the filter did not follow the pulse")

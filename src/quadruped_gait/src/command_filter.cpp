@@ -68,7 +68,8 @@ bool CommandFilter::timedOut(double t) const
 {
   // Commands are timed on arrival, updates by their /joint_states stamp, so a command a little newer than
   // the update is normal (it arrived while that /joint_states waited in the queue). Only a jump back by
-  // more than the timeout (simulator reset) makes the command stale.
+  // more than the timeout (simulator reset) makes the command stale; after a smaller jump back the command
+  // is held until t passes its arrival time plus the timeout.
   return !have_cmd_ || t - t_cmd_ > timeout_ || t_cmd_ - t > timeout_;
 }
 

@@ -435,6 +435,14 @@ private:
   bool onWrench(quadruped_msgs::ApplyWrench::Request& req, quadruped_msgs::ApplyWrench::Response& res)
   {
     const auto& w = req.wrench;
+    // A start that has already passed means the caller's timing failed: refuse rather than apply it late.
+    if (!req.start.isZero() && static_cast<std::int64_t>(req.start.toNSec()) < sim_->timeNs())
+    {
+      res.success = false;
+      res.message = "start " + std::to_string(req.start.toSec()) + " s is before the sim time " +
+                    std::to_string(sim_->time()) + " s";
+      return true;
+    }
     try
     {
       sim_->applyWrench(Eigen::Vector3d(w.force.x, w.force.y, w.force.z),

@@ -120,6 +120,14 @@ class SimNodeTest(unittest.TestCase):
         self.assertTrue(wrench(req).success)
         req.duration = float("nan")
         self.assertFalse(wrench(req).success)
+        # Scheduled in sim time: ahead is accepted, a start already past is refused with the reason.
+        req.duration = 0.1
+        req.start = rospy.Time.from_sec(self.last_clock + 10.0)
+        self.assertTrue(wrench(req).success)
+        req.start = rospy.Time.from_sec(max(self.last_clock - 0.5, 0.001))
+        r = wrench(req)
+        self.assertFalse(r.success)
+        self.assertIn("before the sim time", r.message)
 
     def test_4_nan_command_is_counted(self):
         SimNodeTest.nan_once = True

@@ -117,8 +117,8 @@ public:
   {
     return torque_on_;
   }
-  // Force [N] and torque [N m] (world axes) on base_link's centre of mass for `duration` seconds from now.
-  // From sim time start_ns (at once if not in the future) for `duration` seconds.
+  // Force [N] and torque [N m] (world axes) on base_link's centre of mass for `duration` seconds, from sim
+  // time start_ns (at once if that is not in the future). Both ends fall on the physics substeps.
   void applyWrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration,
                    std::int64_t start_ns = 0);
   // Test hook: external torque [N m] about joint j's axis, on the child (reaction on the parent), until changed.
