@@ -74,6 +74,34 @@ class SimLaunchTest(unittest.TestCase):
         self.assertGreater(self.msgs["/imu/data_raw"].linear_acceleration.z, 9.0)
         self.assertFalse(self.msgs["/sim/fallen"].data)
 
+    def test_sensor_rates(self):
+        # Each sensor at its own rate in sim time, as its driver publishes: joint states and IMU at the
+        # 3.3 ms control period, the AK8963 magnetometer at 100 Hz, the HX711 load cell at 80 Hz.
+        stamps = {t: [] for t in ("/joint_states", "/imu/data_raw", "/imu/mag", "/loadcell/force")}
+        lock = threading.Lock()
+
+        def record(msg, topic):
+            with lock:
+                stamps[topic].append(msg.header.stamp.to_sec())
+
+        subs = [rospy.Subscriber(t, TOPICS[t], record, callback_args=t, queue_size=1000) for t in stamps]
+        end = time.time() + 60.0
+        while time.time() < end and min(len(v) for v in stamps.values()) < 2:
+            time.sleep(0.05)
+        with lock:
+            t0 = max(v[0] for v in stamps.values() if v) + 0.1
+        window = 2.0  # [s] of sim time
+        while time.time() < end and self.msgs["/clock"].clock.to_sec() < t0 + window + 0.1:
+            time.sleep(0.05)
+        for sub in subs:
+            sub.unregister()
+        expected = {"/joint_states": 1.0 / 0.0033, "/imu/data_raw": 1.0 / 0.0033, "/imu/mag": 100.0,
+                    "/loadcell/force": 80.0}
+        with lock:
+            for topic, rate in expected.items():
+                n = sum(1 for t in stamps[topic] if t0 <= t < t0 + window)
+                self.assertAlmostEqual(n / window, rate, delta=0.03 * rate, msg=topic)
+
     def test_tf_has_the_robot(self):
         buf = tf2_ros.Buffer()
         tf2_ros.TransformListener(buf)
