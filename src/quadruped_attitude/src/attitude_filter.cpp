@@ -493,24 +493,25 @@ bool AttitudeFilter::updateMag(double t, const Eigen::Vector3d& mag)
     status_.mag_reject_reason = "reference field taken";
     return false;
   }
-  std::ostringstream reason;
+  // The reason is formatted only for a rejected sample (this runs at the magnetometer's rate).
+  const auto reject = [this](const auto&... parts) {
+    std::ostringstream reason;
+    (reason << ... << parts);
+    ++status_.mag_rejected;
+    status_.mag_reject_reason = reason.str();
+    return false;
+  };
   const double norm = mag.norm();
   if (std::abs(norm - mag_reference_norm_) > params_.mag_norm_tolerance * mag_reference_norm_)
   {
-    ++status_.mag_rejected;
-    reason << "field norm " << norm * 1e6 << " uT, expected " << mag_reference_norm_ * 1e6 << " uT";
-    status_.mag_reject_reason = reason.str();
-    return false;
+    return reject("field norm ", norm * 1e6, " uT, expected ", mag_reference_norm_ * 1e6, " uT");
   }
   const Eigen::Matrix3d Rot = q_.toRotationMatrix();
   const Eigen::Vector3d mw = Rot * mag;
   const double dip = std::atan2(-mw.z(), std::hypot(mw.x(), mw.y()));
   if (std::abs(dip - mag_reference_dip_) > params_.mag_dip_tolerance)
   {
-    ++status_.mag_rejected;
-    reason << "dip " << dip << " rad, expected " << mag_reference_dip_ << " rad";
-    status_.mag_reject_reason = reason.str();
-    return false;
+    return reject("dip ", dip, " rad, expected ", mag_reference_dip_, " rad");
   }
   const Eigen::Vector3d up_body = Rot.row(2).transpose();  // world z in the body frame
   Eigen::Matrix<double, 1, 6> H = Eigen::Matrix<double, 1, 6>::Zero();
@@ -528,10 +529,7 @@ bool AttitudeFilter::updateMag(double t, const Eigen::Vector3d& mag)
     }
     if (t - mag_reject_since_ < params_.mag_reject_timeout)
     {
-      ++status_.mag_rejected;
-      reason << "yaw innovation " << nu(0, 0) << " rad outside gate";
-      status_.mag_reject_reason = reason.str();
-      return false;
+      return reject("yaw innovation ", nu(0, 0), " rad outside gate");
     }
     // Consistently different for long: the gyro yaw is what is wrong. Re-acquire.
     const double s2 = params_.mag_reacquire_yaw_sigma * params_.mag_reacquire_yaw_sigma;

@@ -108,20 +108,21 @@ IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::v
     ++counters_.reseeds;
   const std::array<Eigen::Vector3d, kLegCount>& start = last_reseeded_ ? measured_ : seed_;
 
-  std::ostringstream failures;
   std::size_t unreachable = 0;
   for (std::size_t leg = 0; leg < kLegCount; ++leg)
   {
     out.q[leg] = start[leg];
     out.legs[leg] = kin_.inverse(leg, targets[static_cast<std::size_t>(slot[leg])], out.q[leg]);
     if (!out.legs[leg].reached)
-    {
       ++unreachable;
-      failures << (unreachable > 1 ? ", " : "") << kLegNames[leg] << " (" << out.legs[leg].error * 1e3 << " mm short)";
-    }
   }
   if (unreachable > 0)
   {
+    // The message is built only when a cycle fails: this runs at 300 Hz.
+    std::ostringstream failures;
+    for (std::size_t leg = 0, listed = 0; leg < kLegCount; ++leg)
+      if (!out.legs[leg].reached)
+        failures << (listed++ > 0 ? ", " : "") << kLegNames[leg] << " (" << out.legs[leg].error * 1e3 << " mm short)";
     ++counters_.failed;
     ++counters_.unreachable;
     counters_.unreachable_legs += unreachable;

@@ -88,12 +88,11 @@ void IkNode::onFootTargets(const quadruped_msgs::FootTargets::ConstPtr& msg)
   std::lock_guard<std::mutex> lock(mutex_);
   have_targets_ = true;
   rate_status_->tick();
-  std::vector<Eigen::Vector3d> targets;
-  targets.reserve(msg->position.size());
+  targets_.clear();  // a member: its capacity is kept from cycle to cycle
   for (const auto& p : msg->position)
-    targets.emplace_back(p.x, p.y, p.z);
+    targets_.emplace_back(p.x, p.y, p.z);
   const auto t0 = std::chrono::steady_clock::now();
-  const IkCycleResult r = cycle_->solve(msg->name, targets, msg->header.stamp.toSec(), msg->header.frame_id);
+  const IkCycleResult r = cycle_->solve(msg->name, targets_, msg->header.stamp.toSec(), msg->header.frame_id);
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   solve_time_sum_ += dt;
   solve_time_max_ = std::max(solve_time_max_, dt);

@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace quadruped_ik
 {
@@ -35,7 +36,8 @@ private:
   std::unique_ptr<IkCycle> cycle_;
   ros::Subscriber targets_sub_, joints_sub_;
   ros::Publisher commands_pub_;
-  sensor_msgs::JointState command_;  // reused message (names fixed)
+  sensor_msgs::JointState command_;       // reused message (names fixed)
+  std::vector<Eigen::Vector3d> targets_;  // reused input of each cycle
 
   double min_rate_ = 0.0, max_rate_ = 0.0;
   diagnostic_updater::Updater updater_;
