@@ -10,6 +10,7 @@ catkin_package(
 
 set(warnings -Wall -Wextra -Werror)
 include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})  # ros_params.h
 
 # ROS-free: angles, validators, joint-name index. ros_params.h is header-only (ROS side).
 add_library(${PROJECT_NAME} src/angles.cpp src/joint_index.cpp src/validate.cpp)
