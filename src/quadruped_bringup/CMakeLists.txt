@@ -14,6 +14,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_launch.test)
   # launch/attitude.launch on the simulated MPU-9250 register map.
   add_rostest(test/attitude_launch.test)
+  # launch/loadcell.launch reading the Nano firmware in simavr (quadruped_loadcell's simavr test).
+  add_rostest(test/loadcell_launch.test)
   # gait_node / its nodelet with gait.yaml (quadruped_gait's interface test).
   add_rostest(test/gait_node.test)
   add_rostest(test/gait_nodelet.test)

@@ -13,6 +13,7 @@
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_gait</exec_depend>
   <exec_depend>quadruped_ik</exec_depend>
+  <exec_depend>quadruped_loadcell</exec_depend>
   <exec_depend>quadruped_sim</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>
