@@ -3,11 +3,15 @@
 
 simavr is paced near real time but not exactly: the test asserts values and order, never rates.
 Every scripted force after the boot settling is published, none lost, each within one count of scale.
+The test starts loadcell_simavr itself once it is subscribed (the firmware boots when the bridge opens
+the pty, like the Nano's auto-reset, and its first samples must not go out before anyone listens).
 """
+import subprocess
 import threading
 import time
 import unittest
 
+import roslib.packages
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
@@ -39,14 +43,26 @@ class BridgeSimavrTest(unittest.TestCase):
                 with lock:
                     target.append(fn(msg))
             return cb
-        rospy.Subscriber('/loadcell/force', WrenchStamped, append(forces, lambda m: m), queue_size=1000)
-        rospy.Subscriber('/loadcell/button', Bool, append(buttons, lambda m: m.data), queue_size=1000)
-        rospy.Subscriber('/loadcell/saturated', Bool, append(saturated, lambda m: m.data), queue_size=1000)
+        subs = [rospy.Subscriber('/loadcell/force', WrenchStamped, append(forces, lambda m: m), queue_size=1000),
+                rospy.Subscriber('/loadcell/button', Bool, append(buttons, lambda m: m.data), queue_size=1000),
+                rospy.Subscriber('/loadcell/saturated', Bool, append(saturated, lambda m: m.data), queue_size=1000)]
         rospy.Subscriber('/diagnostics', DiagnosticArray,
                          append(diag, lambda m: {kv.key: kv.value for s in m.status if 'Load cell' in s.name
                                                  for kv in s.values}), queue_size=100)
-        expected = profile[SETTLING:]
         end = time.time() + WAIT
+        while any(sub.get_num_connections() == 0 for sub in subs) and time.time() < end:
+            time.sleep(0.05)
+        runner = roslib.packages.find_node('quadruped_loadcell', 'loadcell_simavr')[0]
+        sim = subprocess.Popen([runner, '--pty', rospy.get_param('~port'), '--profile', rospy.get_param('~profile'),
+                                '--scale', str(scale), '--offset', str(offset), '--sign', str(sign), '--speed', '1'])
+        try:
+            self.run_profile(profile, scale, offset, sign, lock, forces, buttons, saturated, diag, end)
+        finally:
+            sim.terminate()
+            sim.wait()
+
+    def run_profile(self, profile, scale, offset, sign, lock, forces, buttons, saturated, diag, end):
+        expected = profile[SETTLING:]
         while len(forces) < len(expected) and time.time() < end and not rospy.is_shutdown():
             time.sleep(0.05)
         # After the script the HX711 stays silent: the firmware must report "not ready".
@@ -77,7 +93,10 @@ class BridgeSimavrTest(unittest.TestCase):
         self.assertFalse(btn[0])
         held = [i for i, b in enumerate(btn) if b]
         scripted = [i for i, (_, b) in enumerate(profile) if b]
-        self.assertAlmostEqual(len(scripted), len(held), delta=4)
+        self.assertAlmostEqual(len(scripted), len(held), delta=1)
+        self.assertEqual(len(held), held[-1] - held[0] + 1, 'one press, one release')
+        # The firmware sees the press after the conversion that carries it, then 20 ms of debounce.
+        self.assertTrue(scripted[0] <= held[0] <= scripted[0] + 3, (scripted[0], held[0]))
         self.assertEqual(0, int(last.get('lost samples (gaps)', -1)))
         self.assertEqual(0, int(last.get('crc errors', -1)))
         self.assertEqual(SETTLING, int(last.get('settling samples', -1)))

@@ -9,11 +9,21 @@
 
 namespace quadruped_loadcell
 {
-Hx711Part::Hx711Part(avr_t* avr, char port, int dout_pin, int sck_pin, int rate_pin) : avr_(avr)
+void ExternalPins::drive(int pin, bool high)
 {
-  static const char* names[] = {"hx711.dout"};
-  dout_irq_ = avr_alloc_irq(&avr->irq_pool, 0, 1, names);
-  avr_connect_irq(dout_irq_, avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(port), dout_pin));
+  mask_ = static_cast<std::uint8_t>(mask_ | (1u << pin));
+  value_ = static_cast<std::uint8_t>(high ? (value_ | (1u << pin)) : (value_ & ~(1u << pin)));
+  avr_ioport_external_t e;
+  e.name = static_cast<unsigned long>(port_);
+  e.mask = mask_;
+  e.value = value_;
+  avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL(port_), &e);
+  avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ(port_), pin), high ? 1 : 0);
+}
+
+Hx711Part::Hx711Part(avr_t* avr, ExternalPins* pins, char port, int dout_pin, int sck_pin, int rate_pin)
+  : avr_(avr), pins_(pins), dout_pin_(dout_pin)
+{
   avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(port), sck_pin), &Hx711Part::onSck, this);
   avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ(port), rate_pin), &Hx711Part::onRate, this);
 }
@@ -35,7 +45,7 @@ void Hx711Part::start()
 
 void Hx711Part::setDout(bool high)
 {
-  avr_raise_irq(dout_irq_, high ? 1 : 0);
+  pins_->drive(dout_pin_, high);
 }
 
 avr_cycle_count_t Hx711Part::onConversion(avr_t* avr, avr_cycle_count_t when, void* param)

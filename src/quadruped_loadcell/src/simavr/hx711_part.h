@@ -14,11 +14,28 @@
 
 namespace quadruped_loadcell
 {
+// Input pins of one AVR port driven by an emulated device. simavr re-applies the internal pull-up
+// of an input pin on every PORT write unless the pin is declared externally driven
+// (AVR_IOCTL_IOPORT_SET_EXTERNAL), so each level goes through here.
+class ExternalPins
+{
+public:
+  ExternalPins(avr_t* avr, char port) : avr_(avr), port_(port)
+  {
+  }
+  void drive(int pin, bool high);
+
+private:
+  avr_t* avr_;
+  char port_;
+  std::uint8_t mask_ = 0, value_ = 0;
+};
+
 class Hx711Part
 {
 public:
   // Ports/pins of DOUT, SCK and RATE on the AVR ('D', 2) etc.
-  Hx711Part(avr_t* avr, char port, int dout_pin, int sck_pin, int rate_pin);
+  Hx711Part(avr_t* avr, ExternalPins* pins, char port, int dout_pin, int sck_pin, int rate_pin);
   // The conversions to serve, as counts at gain 128 (at gain 64 the chip outputs half).
   void setProfile(std::vector<std::int32_t> counts);
   // Starts converting (call after the AVR is initialised; again after an AVR reset).
@@ -51,7 +68,8 @@ private:
   }
 
   avr_t* avr_;
-  avr_irq_t* dout_irq_;  // ours, connected to the AVR's DOUT pin
+  ExternalPins* pins_;
+  int dout_pin_;
   std::vector<std::int32_t> profile_;
   std::size_t next_ = 0, overwritten_ = 0, power_downs_ = 0;
   bool ready_ = false, sck_ = false, rate_80_ = true;

@@ -157,13 +157,12 @@ int run(const Options& o)
   avr_load_firmware(avr, &fw);
   avr->frequency = fw.frequency;
 
-  quadruped_loadcell::Hx711Part hx(avr, 'D', 2, 3, 4);
+  quadruped_loadcell::ExternalPins pins(avr, 'D');
+  quadruped_loadcell::Hx711Part hx(avr, &pins, 'D', 2, 3, 4);
   std::vector<std::int32_t> counts = profile.counts;
   hx.setProfile(counts);
-  static const char* button_names[] = {"button"};
-  avr_irq_t* button = avr_alloc_irq(&avr->irq_pool, 0, 1, button_names);
-  avr_connect_irq(button, avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), 5));
-  avr_raise_irq(button, 1);  // released (pull-up)
+  bool button = false;
+  pins.drive(5, true);  // released: the switch is open, the pull-up holds D5 high
 
   Uart uart;
   std::uint32_t flags = 0;
@@ -225,8 +224,11 @@ int run(const Options& o)
         throw std::runtime_error("the firmware stopped (state " + std::to_string(state) + ")");
     }
     const std::size_t served = hx.served();
-    if (served > 0)
-      avr_raise_irq(button, profile.button[served - 1] ? 0 : 1);  // pressed pulls the pin low
+    if (served > 0 && profile.button[served - 1] != button)
+    {
+      button = profile.button[served - 1];
+      pins.drive(5, !button);  // pressed shorts D5 to GND
+    }
     std::uint8_t in[64];
     const ssize_t n = ::read(uart.master, in, sizeof(in));
     for (ssize_t i = 0; i < n; ++i)
