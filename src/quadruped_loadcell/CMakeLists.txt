@@ -80,9 +80,10 @@ install(FILES ${firmware_elf} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/fi
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  catkin_add_gtest(test_${PROJECT_NAME} test/gtest_main.cpp test/test_frame.cpp test/test_bridge_core.cpp)
+  catkin_add_gtest(test_${PROJECT_NAME} test/gtest_main.cpp test/test_frame.cpp test/test_bridge_core.cpp
+                   test/test_serial_port.cpp)
   target_compile_options(test_${PROJECT_NAME} PRIVATE ${warnings})
-  target_link_libraries(test_${PROJECT_NAME} ${PROJECT_NAME}_core)
+  target_link_libraries(test_${PROJECT_NAME} ${PROJECT_NAME}_core util)
 
   # The firmware build as a test: runs the Makefile from scratch and reports flash/RAM (avr-size).
   catkin_add_gtest(test_firmware_build test/gtest_main.cpp test/test_firmware_build.cpp)

@@ -101,7 +101,8 @@ long SerialPort::read(std::uint8_t* buf, std::size_t size, int timeout_ms)
   {
     if (errno == EINTR)
       return 0;
-    return fail("poll");
+    fail("poll");
+    return -1;
   }
   if (r == 0)
     return 0;
@@ -114,12 +115,14 @@ long SerialPort::read(std::uint8_t* buf, std::size_t size, int timeout_ms)
       return 0;
     if (n == 0)
       errno = ENODEV;
-    return fail("read");  // EIO / 0 bytes on a readable fd: the device went away
+    fail("read");  // EIO / 0 bytes on a readable fd: the device went away
+    return -1;
   }
   if (p.revents & (POLLHUP | POLLERR | POLLNVAL))
   {
     errno = ENODEV;
-    return fail("device hung up");
+    fail("device hung up");
+    return -1;
   }
   return 0;
 }

@@ -211,11 +211,10 @@ class BridgePtyTest(unittest.TestCase):
         self.assertEqual([True, True, True, False, False], buttons)
         self.assertEqual([False, False, False, True, False], sat)
         self.assertAlmostEqual(self.expect(lc_raw_max()), forces[3], places=6)  # saturated: sane, flagged
-        self.fresh_diag()  # a report after the saturated sample was processed
-        with self.lock:
-            since = self.diag[d0:]
-        self.assertTrue(any(d.level == DiagnosticStatus.ERROR and 'saturated' in d.message for d in since),
-                        [d.message for d in since])
+        def flagged():
+            with self.lock:
+                return any(d.level == DiagnosticStatus.ERROR and 'saturated' in d.message for d in self.diag[d0:])
+        self.wait_until(flagged, 'diagnostics report the saturation as an error', timeout=5.0)
 
     def _stream(self, raw_fn, stop):
         while not stop.is_set():
@@ -276,8 +275,9 @@ class BridgePtyTest(unittest.TestCase):
         with self.lock:
             got = [m.wrench.force.x for m in self.forces[f0:]]
         self.assertEqual([self.expect(r) for r in raws], got)
-        self.assertEqual('True', self.diag_value('open'))
-        self.assertGreaterEqual(int(self.diag_value('sessions (opens)')), 2)
+        d = {kv.key: kv.value for kv in self.fresh_diag().values}
+        self.assertEqual('True', d['open'])
+        self.assertGreaterEqual(int(d['sessions (opens)']), 2)
 
 
 def lc_raw_max():
