@@ -53,7 +53,7 @@ add_custom_command(
 add_custom_target(${PROJECT_NAME}_firmware ALL DEPENDS ${firmware_elf})
 
 # simavr runner: the firmware ELF on an emulated ATmega328P with an HX711 and a pty UART bridge.
-add_executable(loadcell_simavr src/simavr/loadcell_simavr.cpp src/simavr/hx711_part.cpp)
+add_executable(loadcell_simavr src/simavr/hx711_part.cpp src/simavr/loadcell_simavr.cpp)
 target_compile_options(loadcell_simavr PRIVATE ${warnings})
 target_include_directories(loadcell_simavr SYSTEM PRIVATE ${SIMAVR_INCLUDE_DIRS} ${LIBELF_INCLUDE_DIRS})
 target_compile_definitions(loadcell_simavr PRIVATE FIRMWARE_ELF="${firmware_elf}")
@@ -71,12 +71,11 @@ add_dependencies(loadcell_latency_benchmark ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS loadcell_bridge calibrate loadcell_simavr loadcell_decode_benchmark loadcell_latency_benchmark
+install(TARGETS calibrate loadcell_bridge loadcell_decode_benchmark loadcell_latency_benchmark loadcell_simavr
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY firmware bench DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY bench firmware DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(FILES ${firmware_elf} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/firmware)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -95,4 +94,5 @@ if(CATKIN_ENABLE_TESTING)
 
   add_rostest(test/bridge_pty.test)
   add_rostest(test/bridge_simavr.test DEPENDENCIES loadcell_simavr)
+  add_rostest(test/bridge_simavr_nodelet.test DEPENDENCIES loadcell_simavr)
 endif()

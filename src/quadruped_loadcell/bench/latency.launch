@@ -1,10 +1,10 @@
 <launch>
-  <!-- Benchmark (not a test): pty -> /loadcell/force latency. The bridge runs with the bringup
-       YAML, a throw-away pty path and a plain calibration (force = scale * counts). -->
+  <!-- Benchmark (not a test): pty -> /loadcell/force latency. The bridge runs with the test settings
+       (test/bridge_test.yaml), a throw-away pty path and a plain calibration (force = scale * counts). -->
   <arg name="samples" default="2000"/>
   <arg name="port" value="/tmp/$(anon loadcell_latency_pty)"/>
   <node pkg="quadruped_loadcell" type="loadcell_bridge" name="loadcell_bridge" output="screen">
-    <rosparam command="load" file="$(find quadruped_bringup)/config/loadcell.yaml"/>
+    <rosparam command="load" file="$(find quadruped_loadcell)/test/bridge_test.yaml"/>
     <param name="port" value="$(arg port)"/>
     <param name="open_grace" value="0.2"/>
     <param name="calibration/scale" value="0.001"/>
