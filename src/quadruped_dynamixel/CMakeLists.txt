@@ -69,4 +69,8 @@ if(CATKIN_ENABLE_TESTING)
                    test/test_driver.cpp)
   target_compile_options(test_${PROJECT_NAME} PRIVATE ${warnings})
   target_link_libraries(test_${PROJECT_NAME} ${PROJECT_NAME}_emulator ${PROJECT_NAME}_core)
+  # dynamixel_node (and the nodelet) against bus_emulator: start-up, following, e-stop, torque service, faults.
+  foreach(t node nodelet corrupt silent missing low_voltage)
+    add_rostest(test/dynamixel_${t}.test DEPENDENCIES dynamixel_node bus_emulator ${PROJECT_NAME}_nodelet)
+  endforeach()
 endif()

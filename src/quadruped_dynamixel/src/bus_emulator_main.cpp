@@ -65,6 +65,8 @@ int main(int argc, char** argv)
     for (int i = 1; i < argc; ++i)
     {
       const std::string a = argv[i];
+      if (a.rfind("__", 0) == 0)
+        continue;  // roslaunch's __name:= and __log:=
       if (i + 1 >= argc)
         return usage();
       const std::string v = argv[++i];

@@ -216,8 +216,12 @@ void Driver::holdPresent()
     JointStatus& s = status_[k];
     if (!s.answered)
       continue;  // a silent servo keeps the goal it has
-    s.goal = clampToLimits(config_.joints[k], s.position);
-    s.goal_ticks = jointToTicks(config_.joints[k], s.goal);
+    // Hold exactly where it is, even outside the URDF limits: snapping to a limit would be a jump. The next
+    // command (clamped) is then reached with the start-up profile.
+    s.goal = s.position;
+    s.goal_ticks = static_cast<std::int32_t>(
+        xm430::kCentreTicks +
+        std::lround(config_.joints[k].direction * (s.position - config_.joints[k].zero_offset) * xm430::kTicksPerRad));
   }
   writeGoals();
 }
