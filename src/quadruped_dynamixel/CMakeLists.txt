@@ -15,13 +15,13 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 
 # ROS-free core: Protocol 2.0 packets, serial port, bus master, joint mapping, driver state machine.
-add_library(${PROJECT_NAME}_core src/protocol.cpp src/serial_port.cpp src/bus.cpp src/joint_mapping.cpp
-                                 src/driver.cpp)
+add_library(${PROJECT_NAME}_core src/bus.cpp src/driver.cpp src/joint_mapping.cpp src/protocol.cpp
+                                 src/serial_port.cpp)
 target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${warnings})
 
 # ROS-free bus emulator (12 XM430s on a pty) with a pluggable motion model.
-add_library(${PROJECT_NAME}_emulator src/servo_model.cpp src/bus_emulator.cpp src/pty_bus_emulator.cpp)
+add_library(${PROJECT_NAME}_emulator src/bus_emulator.cpp src/pty_bus_emulator.cpp src/servo_model.cpp)
 target_compile_features(${PROJECT_NAME}_emulator PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_emulator PRIVATE ${warnings})
 target_link_libraries(${PROJECT_NAME}_emulator ${PROJECT_NAME}_core util pthread)
@@ -57,7 +57,7 @@ target_link_libraries(bench_bus ${PROJECT_NAME}_emulator)
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_emulator ${PROJECT_NAME}_nodelet
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS bus_emulator dynamixel_setup dynamixel_calibrate dynamixel_node bench_bus
+install(TARGETS bench_bus bus_emulator dynamixel_calibrate dynamixel_node dynamixel_setup
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -41,8 +41,8 @@ int main(int argc, char** argv)
   const std::vector<std::uint8_t> ids = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
   std::printf("bus cycle, 12 servos, %d cycles per row, emulated USB latency timer %.1f ms\n", cycles,
               1e3 * latency_timer);
-  std::printf("%-9s %-5s %6s %10s %10s %10s %10s %9s %8s\n", "baud", "read", "bytes", "wire[ms]", "mean[ms]",
-              "p50[ms]", "p99[ms]", "cpu[us]", "lost");
+  std::printf("%-9s %-5s %6s %10s %10s %10s %10s %9s %8s\n", "baud", "read", "bytes", "wire[ms]", "mean[ms]", "p50[ms]",
+              "p99[ms]", "cpu[us]", "lost");
   for (int baud : {1000000, 3000000, 4000000})
     for (bool fast : {false, true})
     {
@@ -76,8 +76,8 @@ int main(int argc, char** argv)
           cpu += c1 - c0;
         }
       }
-      const std::size_t bytes = (14 + 12) + (fast ? protocol::fastSyncReplySize(12, 10) : 12 * protocol::statusSize(10)) +
-                                (14 + 12 * 5);
+      const std::size_t bytes =
+          (14 + 12) + (fast ? protocol::fastSyncReplySize(12, 10) : 12 * protocol::statusSize(10)) + (14 + 12 * 5);
       const double wire = 10.0 * bytes / baud;
       double mean = 0;
       for (double x : t)
@@ -114,8 +114,9 @@ int main(int argc, char** argv)
       ok += protocol::splitFastSync(pk, xm430::kStateLength, slots) ? slots.size() : 0;
   }
   const double parse = std::chrono::duration<double>(Clock::now() - t0).count() / n;
-  std::printf("build Sync Write (12 x 4 bytes, %zu bytes): %.2f us; parse Fast Sync Read reply (%zu bytes): %.2f us "
-              "(%zu slots)\n",
-              out.size(), 1e6 * build, reply.size(), 1e6 * parse, ok / n);
+  std::printf(
+      "build Sync Write (12 x 4 bytes, %zu bytes): %.2f us; parse Fast Sync Read reply (%zu bytes): %.2f us "
+      "(%zu slots)\n",
+      out.size(), 1e6 * build, reply.size(), 1e6 * parse, ok / n);
   return 0;
 }

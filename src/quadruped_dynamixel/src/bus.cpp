@@ -59,7 +59,8 @@ void Bus::send(const std::vector<std::uint8_t>& packet)
 void Bus::collect(const std::vector<std::uint8_t>& ids, std::vector<ServoReply>& replies, std::vector<bool>& pending,
                   double timeout, bool fast, std::uint16_t length)
 {
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout));
   std::size_t left = static_cast<std::size_t>(std::count(pending.begin(), pending.end(), true));
   const std::uint64_t corrupt_before = parser_.counters().crc_errors + parser_.counters().bad_length;
   while (left > 0)

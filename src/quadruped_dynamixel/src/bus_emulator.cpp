@@ -50,11 +50,11 @@ BusEmulator::BusEmulator(const EmulatorOptions& options, std::unique_ptr<ServoMo
     s.table[xm430::kBaudRate] = static_cast<std::uint8_t>(baud_reg);
     s.table[xm430::kReturnDelayTime] = static_cast<std::uint8_t>(options.return_delay_units);
     s.table[xm430::kOperatingMode] = xm430::kOperatingModePosition;
-    put(s.table, 31, 80, 1);     // Temperature Limit
-    put(s.table, 32, 160, 2);    // Max Voltage Limit
-    put(s.table, 34, 95, 2);     // Min Voltage Limit
-    put(s.table, 48, 4095, 4);   // Max Position Limit
-    put(s.table, 52, 0, 4);      // Min Position Limit
+    put(s.table, 31, 80, 1);    // Temperature Limit
+    put(s.table, 32, 160, 2);   // Max Voltage Limit
+    put(s.table, 34, 95, 2);    // Min Voltage Limit
+    put(s.table, 48, 4095, 4);  // Max Position Limit
+    put(s.table, 52, 0, 4);     // Min Position Limit
     put(s.table, xm430::kPositionPGain, 800, 2);
     s.table[xm430::kPresentTemperature] = static_cast<std::uint8_t>(std::clamp(options.temperature, 0.0, 255.0));
     servos_.push_back(std::move(s));
@@ -184,8 +184,8 @@ std::uint8_t BusEmulator::writeRegisters(Servo& s, std::uint16_t address, const 
   std::copy(data, data + n, s.table.begin() + address);
   ServoInput& in = inputs_[s.index];
   in.torque_enabled = s.table[xm430::kTorqueEnable] != 0;
-  in.goal = (static_cast<std::int32_t>(get(s.table, xm430::kGoalPosition, 4)) - xm430::kCentreTicks) /
-            xm430::kTicksPerRad;
+  in.goal =
+      (static_cast<std::int32_t>(get(s.table, xm430::kGoalPosition, 4)) - xm430::kCentreTicks) / xm430::kTicksPerRad;
   in.profile_velocity = get(s.table, xm430::kProfileVelocity, 4) * xm430::kRadPerSecPerVelUnit;
   return 0;
 }
@@ -215,7 +215,9 @@ void BusEmulator::queue(std::vector<std::uint8_t> bytes, bool corrupt, bool late
     ++counters_.delayed;
   }
   Chunk c{when, std::move(bytes)};
-  auto it = std::upper_bound(out_.begin(), out_.end(), c.when, [](double w, const Chunk& k) { return w < k.when; });
+  auto it = std::upper_bound(out_.begin(), out_.end(), c.when, [](double w, const Chunk& k) {
+    return w < k.when;
+  });
   out_.insert(it, std::move(c));
   ++counters_.replies;
 }
@@ -260,7 +262,9 @@ void BusEmulator::handle(const Packet& p, double /*t*/)
         for (auto& s : servos_)
           if (hears(s))
             who.push_back(&s);
-        std::sort(who.begin(), who.end(), [](const Servo* x, const Servo* y) { return x->id() < y->id(); });
+        std::sort(who.begin(), who.end(), [](const Servo* x, const Servo* y) {
+          return x->id() < y->id();
+        });
       }
       else if (Servo* s = unicast())
         who.push_back(s);

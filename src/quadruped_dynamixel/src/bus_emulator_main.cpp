@@ -141,7 +141,9 @@ int main(int argc, char** argv)
         break;
       if (!heard)
       {
-        heard = emu.with([](BusEmulator& e) { return e.counters().requests > 0; });
+        heard = emu.with([](BusEmulator& e) {
+          return e.counters().requests > 0;
+        });
         first = now;
         continue;
       }
@@ -169,7 +171,9 @@ int main(int argc, char** argv)
         });
       }
     }
-    const EmulatorCounters c = emu.with([](BusEmulator& e) { return e.counters(); });
+    const EmulatorCounters c = emu.with([](BusEmulator& e) {
+      return e.counters();
+    });
     std::cout << "bus_emulator: " << c.requests << " requests, " << c.replies << " replies, " << c.corrupted
               << " corrupted, " << c.dropped << " dropped" << std::endl;
   }

@@ -107,8 +107,8 @@ void Driver::start(double now)
     must(bus_.write1(id, xm430::kTorqueEnable, 0, &err), k, "torque off");  // EEPROM writes need it
     must(bus_.read(id, xm430::kHardwareErrorStatus, 1, data, &err), k, "read Hardware Error Status");
     if (data[0] != 0)
-      throw std::runtime_error("start-up failed: " + describe(k) + " reports hardware error: " +
-                               protocol::hardwareErrorName(data[0]) +
+      throw std::runtime_error("start-up failed: " + describe(k) +
+                               " reports hardware error: " + protocol::hardwareErrorName(data[0]) +
                                " (remove the cause, then power-cycle or reboot the servo)");
     must(bus_.write1(id, xm430::kReturnDelayTime, 0, &err), k, "Return Delay Time 0");
     must(bus_.write1(id, xm430::kOperatingMode, xm430::kOperatingModePosition, &err), k, "position mode");
@@ -275,8 +275,8 @@ bool Driver::setTorque(bool on, double now, std::string* why)
     {
       torqueOffAll();
       if (why)
-        *why = "torque on failed for " + describe(k) + ": " + resultName(r) + " (" +
-               protocol::statusErrorName(err) + ")";
+        *why =
+            "torque on failed for " + describe(k) + ": " + resultName(r) + " (" + protocol::statusErrorName(err) + ")";
       return false;
     }
     status_[k].lost = false;
@@ -425,8 +425,8 @@ const CycleResult& Driver::cycle(double now, const double* command)
       move_started_ = now;
       move_timeout_ = dist / config_.startup_velocity + config_.startup_timeout_margin;
       state_ = DriverState::kMovingToStart;
-      result_.event = "first command: moving to it at " + std::to_string(config_.startup_velocity).substr(0, 4) +
-                      " rad/s";
+      result_.event =
+          "first command: moving to it at " + std::to_string(config_.startup_velocity).substr(0, 4) + " rad/s";
     }
     writeGoals();
   }

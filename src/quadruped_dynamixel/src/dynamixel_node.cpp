@@ -70,8 +70,9 @@ DynamixelNode::DynamixelNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   c.max_temperature = param<double>(pnh_, "max_temperature", c.max_temperature);
   c.sit_down_time = param<double>(pnh_, "sit_down_time", c.sit_down_time);
 
-  require(xm430::registerFromBaud(baud_) >= 0, "baud must be an XM430 rate (57600, 115200, 1000000, 2000000, "
-                                               "3000000, 4000000, 4500000)");
+  require(xm430::registerFromBaud(baud_) >= 0,
+          "baud must be an XM430 rate (57600, 115200, 1000000, 2000000, "
+          "3000000, 4000000, 4500000)");
   require(std::isfinite(rate_) && rate_ > 0 && rate_ <= 1000, "rate must be in (0, 1000] Hz");
   require(std::isfinite(retry_period_) && retry_period_ > 0, "startup_retry_period must be > 0 s");
   require(std::isfinite(bus_options_.latency) && bus_options_.latency >= 0, "latency must be >= 0 s");
@@ -129,8 +130,12 @@ DynamixelNode::DynamixelNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   updater_.add("Dynamixel bus", this, &DynamixelNode::diagnoseBus);
   for (std::size_t k = 0; k < c.joints.size(); ++k)
     updater_.add("Servo " + c.joints[k].name + " (ID " + std::to_string(c.joints[k].id) + ")",
-                 [this, k](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnoseServo(k, s); });
-  diag_timer_ = nh_.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) { updater_.update(); });
+                 [this, k](diagnostic_updater::DiagnosticStatusWrapper& s) {
+                   diagnoseServo(k, s);
+                 });
+  diag_timer_ = nh_.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) {
+    updater_.update();
+  });
 
   states_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   command_sub_ =
@@ -138,7 +143,9 @@ DynamixelNode::DynamixelNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   estop_sub_ = nh_.subscribe("estop", 1, &DynamixelNode::onEstop, this);
   torque_srv_ = pnh_.advertiseService("torque_enable", &DynamixelNode::onTorque, this);
   last_report_ = ros::WallTime::now();
-  thread_ = std::thread([this] { loop(); });
+  thread_ = std::thread([this] {
+    loop();
+  });
 }
 
 DynamixelNode::~DynamixelNode()
@@ -165,9 +172,10 @@ bool DynamixelNode::tryStart()
       bus_ = std::make_unique<Bus>(*port_, bus_options_);
       driver_ = std::make_unique<Driver>(*bus_, config_);
       if (low_latency_ && !port_->lowLatency())
-        ROS_WARN("dynamixel_node: %s does not accept ASYNC_LOW_LATENCY (a pty, or no permission): set the USB "
-                 "latency timer to 1 ms with the udev rule",
-                 port_path_.c_str());
+        ROS_WARN(
+            "dynamixel_node: %s does not accept ASYNC_LOW_LATENCY (a pty, or no permission): set the USB "
+            "latency timer to 1 ms with the udev rule",
+            port_path_.c_str());
     }
     driver_->start(ros::Time::now().toSec());
   }
@@ -189,12 +197,13 @@ bool DynamixelNode::tryStart()
   const double t = driver_->cycleTime();
   achievable_rate_ = std::min(rate_, 1.0 / t);
   if (achievable_rate_ < rate_)
-    ROS_WARN("dynamixel_node: at %d baud one bus cycle (Sync Read + Sync Write of %zu servos) takes %.2f ms: the "
-             "loop runs at %.0f Hz instead of %.0f Hz (use 3 Mbps or more for 300 Hz)",
-             baud_, config_.joints.size(), 1e3 * t, achievable_rate_, rate_);
-  ROS_INFO("dynamixel_node: %zu servos on %s at %d baud, %s, loop %.0f Hz (bus cycle %.2f ms)",
-           config_.joints.size(), port_path_.c_str(), baud_, config_.fast_sync_read ? "Fast Sync Read" : "Sync Read",
-           achievable_rate_, 1e3 * t);
+    ROS_WARN(
+        "dynamixel_node: at %d baud one bus cycle (Sync Read + Sync Write of %zu servos) takes %.2f ms: the "
+        "loop runs at %.0f Hz instead of %.0f Hz (use 3 Mbps or more for 300 Hz)",
+        baud_, config_.joints.size(), 1e3 * t, achievable_rate_, rate_);
+  ROS_INFO("dynamixel_node: %zu servos on %s at %d baud, %s, loop %.0f Hz (bus cycle %.2f ms)", config_.joints.size(),
+           port_path_.c_str(), baud_, config_.fast_sync_read ? "Fast Sync Read" : "Sync Read", achievable_rate_,
+           1e3 * t);
   return true;
 }
 
@@ -432,7 +441,8 @@ void DynamixelNode::diagnoseServo(std::size_t k, diagnostic_updater::DiagnosticS
   if (s.lost)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "not answering");
   else if (s.hw_error)
-    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "hardware error: " + protocol::hardwareErrorName(s.hw_error));
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
+                 "hardware error: " + protocol::hardwareErrorName(s.hw_error));
   else if (s.voltage > 0 && s.voltage < c.min_voltage)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "low voltage");
   else if (s.temperature > c.max_temperature)

@@ -11,9 +11,9 @@ namespace quadruped_dynamixel
 {
 const std::vector<std::string>& defaultJointNames()
 {
-  static const std::vector<std::string> names = {
-      "fr_hip_roll", "fr_hip_pitch", "fr_knee", "fl_hip_roll", "fl_hip_pitch", "fl_knee",
-      "br_hip_roll", "br_hip_pitch", "br_knee", "bl_hip_roll", "bl_hip_pitch", "bl_knee"};
+  static const std::vector<std::string> names = {"fr_hip_roll",  "fr_hip_pitch", "fr_knee",      "fl_hip_roll",
+                                                 "fl_hip_pitch", "fl_knee",      "br_hip_roll",  "br_hip_pitch",
+                                                 "br_knee",      "bl_hip_roll",  "bl_hip_pitch", "bl_knee"};
   return names;
 }
 

@@ -33,8 +33,8 @@ std::uint16_t crc16(const std::uint8_t* data, std::size_t n, std::uint16_t crc)
 
 std::string statusErrorName(std::uint8_t error)
 {
-  static const char* const names[] = {"ok",           "result fail",       "instruction error", "crc error",
-                                      "data range",   "data length error", "data limit error",  "access error"};
+  static const char* const names[] = {"ok",         "result fail",       "instruction error", "crc error",
+                                      "data range", "data length error", "data limit error",  "access error"};
   const std::uint8_t num = error & 0x7F;
   std::string s = num < 8 ? names[num] : "error " + std::to_string(num);
   if (error & kAlertBit)
@@ -46,8 +46,8 @@ std::string hardwareErrorName(std::uint8_t hw)
 {
   if (hw == 0)
     return "none";
-  static const char* const bits[] = {"input voltage", "bit1", "overheating", "motor encoder", "electrical shock",
-                                     "overload",      "bit6", "bit7"};
+  static const char* const bits[] = {"input voltage",    "bit1",     "overheating", "motor encoder",
+                                     "electrical shock", "overload", "bit6",        "bit7"};
   std::string s;
   for (int b = 0; b < 8; ++b)
     if (hw & (1 << b))

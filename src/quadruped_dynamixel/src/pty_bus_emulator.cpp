@@ -41,7 +41,9 @@ PtyBusEmulator::PtyBusEmulator(const EmulatorOptions& options, std::unique_ptr<S
       throw std::runtime_error("cannot create symlink " + link_ + ": " + err);
     }
   }
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    run();
+  });
 }
 
 PtyBusEmulator::~PtyBusEmulator()
@@ -58,7 +60,9 @@ PtyBusEmulator::~PtyBusEmulator()
 void PtyBusEmulator::run()
 {
   const auto t0 = std::chrono::steady_clock::now();
-  auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto now = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   std::vector<std::uint8_t> out, in(4096);
   while (!stop_)
   {

@@ -96,36 +96,57 @@ TEST(DriverOverPty, StartMovesSmoothlyThenFollows)
   EXPECT_EQ(r.driver->state(), DriverState::kHolding);
   for (int id = 1; id <= 12; ++id)
   {
-    EXPECT_EQ(r.emuState([&](BusEmulator& e) { return e.reg1(id, xm430::kReturnDelayTime); }), 0);
-    EXPECT_TRUE(r.emuState([&](BusEmulator& e) { return e.torqueEnabled(id); }));
+    EXPECT_EQ(r.emuState([&](BusEmulator& e) {
+      return e.reg1(id, xm430::kReturnDelayTime);
+    }),
+              0);
+    EXPECT_TRUE(r.emuState([&](BusEmulator& e) {
+      return e.torqueEnabled(id);
+    }));
   }
   // Holding: the goals are the present positions (no jump when the torque came on).
   const double start_knee = r.driver->joints()[2].position;
   EXPECT_NEAR(start_knee, -1.2, 1e-3);
-  EXPECT_NEAR(r.emuState([](BusEmulator& e) { return e.goalPosition(3); }), -1.2, 1e-3);
+  EXPECT_NEAR(r.emuState([](BusEmulator& e) {
+    return e.goalPosition(3);
+  }),
+              -1.2, 1e-3);
   std::vector<double> cmd(12, 0.0);
   cmd[2] = cmd[5] = cmd[8] = cmd[11] = -0.8;  // knees
   r.driver->cycle(0.01, cmd.data());
   EXPECT_EQ(r.driver->state(), DriverState::kMovingToStart);
-  const std::uint32_t profile = r.emuState([](BusEmulator& e) { return e.profileVelocity(3); });
+  const std::uint32_t profile = r.emuState([](BusEmulator& e) {
+    return e.profileVelocity(3);
+  });
   EXPECT_EQ(profile, profileVelocityUnits(r.driver->config().startup_velocity));
   double t = 0.01;
   for (int i = 0; i < 5000 && r.driver->state() == DriverState::kMovingToStart; ++i)
     r.driver->cycle(t += 0.0033, cmd.data());
   EXPECT_EQ(r.driver->state(), DriverState::kRunning);
   EXPECT_NEAR(r.driver->joints()[2].position, -0.8, 0.04);
-  EXPECT_EQ(r.emuState([](BusEmulator& e) { return e.profileVelocity(3); }), 0u);  // cleared for walking
+  EXPECT_EQ(r.emuState([](BusEmulator& e) {
+    return e.profileVelocity(3);
+  }),
+            0u);  // cleared for walking
   // Walking: commands reach the servos (direction -1 joint included), clamped to the limits.
   cmd[1] = 0.3;
   cmd[0] = 5.0;  // beyond the hip-roll limit 0.6
   cmd[4] = std::nan("");
   r.driver->cycle(t += 0.0033, cmd.data());
-  EXPECT_NEAR(r.emuState([](BusEmulator& e) { return e.goalPosition(2); }), -0.3, 1e-3);
-  EXPECT_NEAR(r.emuState([](BusEmulator& e) { return e.goalPosition(1); }), 0.6, 1e-3);
+  EXPECT_NEAR(r.emuState([](BusEmulator& e) {
+    return e.goalPosition(2);
+  }),
+              -0.3, 1e-3);
+  EXPECT_NEAR(r.emuState([](BusEmulator& e) {
+    return e.goalPosition(1);
+  }),
+              0.6, 1e-3);
   EXPECT_EQ(r.driver->counters().bad_commands, 1u);
   EXPECT_GE(r.driver->counters().clamped, 1u);
   r.driver->torqueOffAll();
-  EXPECT_FALSE(r.emuState([](BusEmulator& e) { return e.torqueEnabled(7); }));
+  EXPECT_FALSE(r.emuState([](BusEmulator& e) {
+    return e.torqueEnabled(7);
+  }));
 }
 
 TEST(DriverOverPty, MissingIdNamesTheJoint)
@@ -167,12 +188,19 @@ TEST(DriverOverPty, SilentServoIsLostAndStopsSafely)
   EXPECT_TRUE(r.driver->joints()[3].lost);
   EXPECT_NE(r.driver->fault().find("fl_hip_roll (ID 4)"), std::string::npos);
   EXPECT_EQ(r.driver->state(), DriverState::kHoldStop);  // default: hold
-  EXPECT_TRUE(r.emuState([](BusEmulator& e) { return e.torqueEnabled(1); }));
+  EXPECT_TRUE(r.emuState([](BusEmulator& e) {
+    return e.torqueEnabled(1);
+  }));
   // Commands are ignored while stopped: the goal stays where the stop put it.
-  const double held = r.emuState([](BusEmulator& e) { return e.goalPosition(2); });
+  const double held = r.emuState([](BusEmulator& e) {
+    return e.goalPosition(2);
+  });
   cmd[1] = 1.0;
   r.driver->cycle(t += 0.0033, cmd.data());
-  EXPECT_EQ(r.emuState([](BusEmulator& e) { return e.goalPosition(2); }), held);
+  EXPECT_EQ(r.emuState([](BusEmulator& e) {
+    return e.goalPosition(2);
+  }),
+            held);
   // Torque cannot come back while the servo is silent.
   std::string why;
   EXPECT_FALSE(r.driver->setTorque(true, t, &why));
@@ -193,7 +221,9 @@ TEST(DriverOverPty, TorqueOffStopMode)
   for (int i = 0; i < 15; ++i)
     r.driver->cycle(t += 0.0033, nullptr);
   EXPECT_EQ(r.driver->state(), DriverState::kStopped);
-  EXPECT_FALSE(r.emuState([](BusEmulator& e) { return e.torqueEnabled(1); }));
+  EXPECT_FALSE(r.emuState([](BusEmulator& e) {
+    return e.torqueEnabled(1);
+  }));
 }
 
 TEST(DriverOverPty, CorruptRepliesAreRetriedAndCounted)
@@ -240,7 +270,9 @@ TEST(DriverOverPty, LowVoltageSitsDownThenTorqueOff)
   EXPECT_EQ(requests, 1);
   EXPECT_FALSE(torque_off_before_request);
   EXPECT_FALSE(r.driver->torqueOn());
-  EXPECT_FALSE(r.emuState([](BusEmulator& e) { return e.torqueEnabled(12); }));
+  EXPECT_FALSE(r.emuState([](BusEmulator& e) {
+    return e.torqueEnabled(12);
+  }));
   EXPECT_NE(r.driver->fault().find("V below"), std::string::npos);
 }
 

@@ -12,10 +12,10 @@ namespace quadruped_dynamixel
 {
 struct BusOptions
 {
-  double return_delay = 0.0;      // [s] servos' Return Delay Time (0 after start-up; factory 500 us)
-  double latency = 0.001;         // [s] USB-serial latency allowance (FTDI latency timer at 1 ms)
-  double timeout_margin = 0.0005; // [s] added to every reply timeout (scheduling jitter)
-  int retries = 1;                // extra attempts for a lost or corrupted reply, within the same call
+  double return_delay = 0.0;       // [s] servos' Return Delay Time (0 after start-up; factory 500 us)
+  double latency = 0.001;          // [s] USB-serial latency allowance (FTDI latency timer at 1 ms)
+  double timeout_margin = 0.0005;  // [s] added to every reply timeout (scheduling jitter)
+  int retries = 1;                 // extra attempts for a lost or corrupted reply, within the same call
 };
 
 enum class Result
@@ -30,11 +30,11 @@ const char* resultName(Result r);
 struct BusCounters
 {
   std::uint64_t transactions = 0;
-  std::uint64_t timeouts = 0;     // expected replies that did not arrive (per servo)
-  std::uint64_t corrupt = 0;      // packets rejected by CRC or length
-  std::uint64_t retries = 0;      // repeated requests
+  std::uint64_t timeouts = 0;  // expected replies that did not arrive (per servo)
+  std::uint64_t corrupt = 0;   // packets rejected by CRC or length
+  std::uint64_t retries = 0;   // repeated requests
   std::uint64_t status_errors = 0;
-  std::uint64_t stray = 0;        // valid packets nobody asked for (late replies)
+  std::uint64_t stray = 0;  // valid packets nobody asked for (late replies)
 };
 
 // One servo's answer in a group read.

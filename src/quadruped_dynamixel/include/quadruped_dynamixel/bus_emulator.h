@@ -35,19 +35,19 @@ struct EmulatorOptions
 
 struct EmulatorFaults
 {
-  double drop = 0.0;     // probability that a servo's reply is not sent
-  double corrupt = 0.0;  // probability that one byte of a reply is flipped
-  double late = 0.0;     // probability that a reply is delayed by late_by
+  double drop = 0.0;       // probability that a servo's reply is not sent
+  double corrupt = 0.0;    // probability that one byte of a reply is flipped
+  double late = 0.0;       // probability that a reply is delayed by late_by
   double late_by = 0.005;  // [s]
 };
 
 struct EmulatorCounters
 {
-  std::uint64_t requests = 0;      // valid instruction packets heard
-  std::uint64_t replies = 0;       // status packets sent
+  std::uint64_t requests = 0;  // valid instruction packets heard
+  std::uint64_t replies = 0;   // status packets sent
   std::uint64_t dropped = 0, corrupted = 0, delayed = 0, silent = 0;
-  std::uint64_t bad_packets = 0;   // CRC errors seen from the host
-  std::uint64_t wrong_baud = 0;    // packets ignored because the line is not at the servos' rate
+  std::uint64_t bad_packets = 0;  // CRC errors seen from the host
+  std::uint64_t wrong_baud = 0;   // packets ignored because the line is not at the servos' rate
   std::uint64_t sync_writes = 0;
 };
 
@@ -70,8 +70,8 @@ public:
   void setVoltage(double volts);
   void setTemperature(int id, double celsius);
   bool torqueEnabled(int id) const;
-  double goalPosition(int id) const;     // [rad] from the centre
-  double presentPosition(int id) const;  // [rad] from the centre
+  double goalPosition(int id) const;            // [rad] from the centre
+  double presentPosition(int id) const;         // [rad] from the centre
   std::uint32_t profileVelocity(int id) const;  // register value
   std::uint8_t reg1(int id, std::uint16_t address) const;
   std::vector<int> ids() const;  // current IDs (they can be rewritten over the bus)
@@ -132,8 +132,7 @@ class PtyBusEmulator
 {
 public:
   // link: optional path of a symlink to the slave (replaced if it exists).
-  PtyBusEmulator(const EmulatorOptions& options, std::unique_ptr<ServoMotionModel> model,
-                 const std::string& link = "");
+  PtyBusEmulator(const EmulatorOptions& options, std::unique_ptr<ServoMotionModel> model, const std::string& link = "");
   ~PtyBusEmulator();
   PtyBusEmulator(const PtyBusEmulator&) = delete;
   PtyBusEmulator& operator=(const PtyBusEmulator&) = delete;

@@ -27,45 +27,45 @@ struct DriverConfig
   int position_p_gain = 800;          // XM430 units (factory 800/0/0)
   int position_i_gain = 0;
   int position_d_gain = 0;
-  double startup_velocity = 0.5;      // [rad/s] profile velocity of the move to the first command
-  double startup_tolerance = 0.03;    // [rad] first command reached when every joint is this close
+  double startup_velocity = 0.5;        // [rad/s] profile velocity of the move to the first command
+  double startup_tolerance = 0.03;      // [rad] first command reached when every joint is this close
   double startup_timeout_margin = 2.0;  // [s] added to distance / velocity before walking starts anyway
-  int lost_after_cycles = 10;         // consecutive cycles without a reply: the servo is lost
+  int lost_after_cycles = 10;           // consecutive cycles without a reply: the servo is lost
   StopMode lost_servo_stop = StopMode::kHold;
   StopMode estop_stop = StopMode::kTorqueOff;  // after estop_hold_time of holding
-  double estop_hold_time = 0.5;       // [s]
-  double status_period = 0.5;         // [s] Bulk Read of voltage and temperature
-  double min_voltage = 10.5;          // [V] below: sit down, then torque off (XM430 range 9.5-14.8 V)
-  double max_temperature = 70.0;      // [deg C] above: sit down, then torque off (servo limit 80)
-  double sit_down_time = 2.0;         // [s] from the sit-down request to torque off
-  double factory_return_delay = 0.0005;  // [s] assumed until Return Delay Time is written 0
+  double estop_hold_time = 0.5;                // [s]
+  double status_period = 0.5;                  // [s] Bulk Read of voltage and temperature
+  double min_voltage = 10.5;                   // [V] below: sit down, then torque off (XM430 range 9.5-14.8 V)
+  double max_temperature = 70.0;               // [deg C] above: sit down, then torque off (servo limit 80)
+  double sit_down_time = 2.0;                  // [s] from the sit-down request to torque off
+  double factory_return_delay = 0.0005;        // [s] assumed until Return Delay Time is written 0
 };
 
 enum class DriverState
 {
-  kStopped,         // not started or torque off
-  kHolding,         // torque on, holding, waiting for the first command
-  kMovingToStart,   // moving to the first command with the start-up profile velocity
-  kRunning,         // writing every command
-  kHoldStop,        // e-stop or fault: holding the position of the stop
-  kSittingDown,     // power fault: following commands (gait sits down) until torque off
+  kStopped,        // not started or torque off
+  kHolding,        // torque on, holding, waiting for the first command
+  kMovingToStart,  // moving to the first command with the start-up profile velocity
+  kRunning,        // writing every command
+  kHoldStop,       // e-stop or fault: holding the position of the stop
+  kSittingDown,    // power fault: following commands (gait sits down) until torque off
 };
 const char* stateName(DriverState s);
 
 struct JointStatus
 {
-  bool answered = false;   // in the last cycle
-  int silent_cycles = 0;   // consecutive cycles without a reply
+  bool answered = false;  // in the last cycle
+  int silent_cycles = 0;  // consecutive cycles without a reply
   bool lost = false;
   std::uint64_t missed = 0;
-  std::uint8_t error = 0;     // last status error byte
-  std::uint8_t hw_error = 0;  // Hardware Error Status
-  double voltage = 0.0;       // [V]
-  double temperature = 0.0;   // [deg C]
+  std::uint8_t error = 0;                               // last status error byte
+  std::uint8_t hw_error = 0;                            // Hardware Error Status
+  double voltage = 0.0;                                 // [V]
+  double temperature = 0.0;                             // [deg C]
   double position = 0.0, velocity = 0.0, effort = 0.0;  // joint space [rad, rad/s, N m]
-  double goal = 0.0;          // [rad] last goal written (after clamping)
+  double goal = 0.0;                                    // [rad] last goal written (after clamping)
   std::int32_t goal_ticks = 0;
-  bool clamped = false;       // last command outside the joint limits
+  bool clamped = false;  // last command outside the joint limits
 };
 
 struct CycleResult

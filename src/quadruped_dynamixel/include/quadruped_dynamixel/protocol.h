@@ -12,7 +12,7 @@ namespace quadruped_dynamixel
 namespace protocol
 {
 constexpr std::uint8_t kBroadcastId = 0xFE;
-constexpr std::size_t kHeaderSize = 7;  // FF FF FD 00 ID LEN_L LEN_H
+constexpr std::size_t kHeaderSize = 7;          // FF FF FD 00 ID LEN_L LEN_H
 constexpr std::size_t kMaxPacketLength = 1024;  // LEN field above this is garbage (12 servos need < 200)
 
 enum Instruction : std::uint8_t

@@ -38,11 +38,11 @@ class FirstOrderServoModel : public ServoMotionModel
 public:
   struct Options
   {
-    double gain = 30.0;               // [1/s] position loop bandwidth
-    double max_speed = 8.06;          // [rad/s]
-    double current_per_rad = 10.0;    // [A/rad] stand-in for the load a position error causes
-    double stall_current = 2.3;       // [A]
-    std::vector<double> initial;      // [rad] starting positions (missing entries: 0)
+    double gain = 30.0;             // [1/s] position loop bandwidth
+    double max_speed = 8.06;        // [rad/s]
+    double current_per_rad = 10.0;  // [A/rad] stand-in for the load a position error causes
+    double stall_current = 2.3;     // [A]
+    std::vector<double> initial;    // [rad] starting positions (missing entries: 0)
   };
   explicit FirstOrderServoModel(const Options& o);
   void reset(std::vector<ServoOutput>& out) override;
