@@ -179,3 +179,9 @@ TEST(Names, Errors)
   EXPECT_EQ(statusErrorName(0x83), "crc error, hardware alert");
   EXPECT_EQ(hardwareErrorName(0x05), "input voltage, overheating");
 }
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
