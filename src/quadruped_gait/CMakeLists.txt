@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.10)
 project(quadruped_gait)
 
 find_package(catkin REQUIRED COMPONENTS diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs nodelet
-                                        pluginlib quadruped_ik quadruped_msgs roscpp roslib sensor_msgs std_srvs
+                                        pluginlib quadruped_ik quadruped_msgs roscpp roslib sensor_msgs std_msgs std_srvs
                                         tf2_ros urdf visualization_msgs)
 find_package(Eigen3 REQUIRED)
 
@@ -12,7 +12,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs nodelet quadruped_ik quadruped_msgs
-                 roscpp sensor_msgs std_srvs tf2_ros urdf visualization_msgs
+                 roscpp sensor_msgs std_msgs std_srvs tf2_ros urdf visualization_msgs
   DEPENDS EIGEN3
 )
 

@@ -226,6 +226,7 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
       nh_.subscribe("joint_states", 10, &GaitRos::jointStatesCallback, this, ros::TransportHints().tcpNoDelay());
   cmd_sub_ = nh_.subscribe("cmd_vel", 10, &GaitRos::cmdVelCallback, this);
   imu_sub_ = nh_.subscribe("imu/data", 10, &GaitRos::imuCallback, this, ros::TransportHints().tcpNoDelay());
+  estop_sub_ = nh_.subscribe("estop", 1, &GaitRos::estopCallback, this);
   ROS_INFO("gait: gait '%s', T %.3f s, beta %.2f, h %.3f m, step %.3f m, K_theta %.2f, heading correction %s",
            params.pattern.name.c_str(), params.period, params.pattern.duty_factor, params.body_height,
            params.step_height, params.heading_gain, params.heading_correction ? "on" : "off");
@@ -451,10 +452,35 @@ visualization_msgs::MarkerArray GaitRos::buildMarkers(const ros::Time& stamp, co
 void GaitRos::cmdVelCallback(const geometry_msgs::Twist::ConstPtr& msg)
 {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (estop_)
+  {
+    return;  // the e-stop holds the zero command until it is released
+  }
   if (!gait_->setCommand(ros::Time::now().toSec(), msg->linear.x, msg->linear.y, msg->angular.z))
   {
     ROS_WARN_THROTTLE(1.0, "gait: rejected a non-finite /cmd_vel (holding the last valid command, which times out)");
   }
+}
+
+void GaitRos::estopCallback(const std_msgs::Bool::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (msg->data && !estop_)
+  {
+    ROS_WARN("gait: /estop: zero command, stopping (stays stopped until /estop is false)");
+  }
+  else if (!msg->data && estop_)
+  {
+    ROS_INFO("gait: /estop released");
+  }
+  estop_ = msg->data;
+  if (estop_)
+  {
+    // Zero target and walking disabled: the gait decelerates at its limits and stops on a full
+    // stance (freezing mid-swing would drop the robot on two legs).
+    gait_->setCommand(ros::Time::now().toSec(), 0.0, 0.0, 0.0);
+  }
+  gait_->setWalkingEnabled(walking_requested_ && !estop_);
 }
 
 void GaitRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
@@ -487,9 +513,11 @@ bool GaitRos::standUp(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigger::Re
 bool GaitRos::enableWalking(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  gait_->setWalkingEnabled(req.data);
+  walking_requested_ = req.data;
+  gait_->setWalkingEnabled(req.data && !estop_);
   res.success = true;
-  res.message = req.data ? "walking enabled" : "walking disabled: stopping and standing";
+  res.message = req.data ? (estop_ ? "walking enabled once /estop is released" : "walking enabled")
+                         : "walking disabled: stopping and standing";
   return true;
 }
 
@@ -503,6 +531,7 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("period [s]", gait_->phaseGenerator().period());
   stat.add("duty factor", gait_->phaseGenerator().pattern().duty_factor);
   stat.add("walking enabled", gait_->walkingEnabled());
+  stat.add("estop", estop_);
   stat.add("cmd_vel timed out", gait_->commandTimedOut(last_t_));
   stat.add("rejected cmd_vel", gait_->rejectedCommands());
   stat.add("rejected imu", rejected_imu_);
@@ -513,6 +542,10 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   if (mode == Mode::kWaiting)
   {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for /joint_states");
+  }
+  else if (estop_)
+  {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "e-stop: " + std::string(modeName(mode)));
   }
   else if (gait_->params().heading_correction && walking && !gait_->imuFresh(last_t_))
   {

@@ -13,6 +13,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/Bool.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -52,6 +53,7 @@ private:
   void jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg);
   void cmdVelCallback(const geometry_msgs::Twist::ConstPtr& msg);
   void imuCallback(const sensor_msgs::Imu::ConstPtr& msg);
+  void estopCallback(const std_msgs::Bool::ConstPtr& msg);
   bool sitDown(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool standUp(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool enableWalking(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
@@ -89,10 +91,15 @@ private:
   std::array<std::array<int, quadruped_ik::kJointsPerLeg>, kLegs> joint_index_{};
   std::size_t incomplete_joint_states_ = 0;
   std::size_t rejected_imu_ = 0;
+  // /estop (latched): while true the command is zero and walking is disabled; ~enable_walking is
+  // remembered separately so that releasing the e-stop restores what the service last asked for.
+  bool estop_ = false;
+  bool walking_requested_ = true;
 
   ros::Subscriber joint_sub_;
   ros::Subscriber cmd_sub_;
   ros::Subscriber imu_sub_;
+  ros::Subscriber estop_sub_;
   ros::Publisher targets_pub_;
   ros::Publisher state_pub_;
   ros::Publisher odom_pub_;
