@@ -9,6 +9,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>nodelet</exec_depend>
+  <exec_depend>quadruped_assist</exec_depend>
   <exec_depend>quadruped_attitude</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_gait</exec_depend>
@@ -20,6 +21,7 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>geometry_msgs</test_depend>
   <test_depend>nav_msgs</test_depend>
   <test_depend>quadruped_msgs</test_depend>
   <test_depend>rospy</test_depend>

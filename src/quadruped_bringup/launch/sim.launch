@@ -15,6 +15,7 @@
   <arg name="imu_from_truth" default="false"
        doc="heading for the gait from the simulator's true attitude instead of the attitude filter (debugging)"/>
   <arg name="demo" default="false" doc="scripted /cmd_vel demo (forward, turn, sideways, back, stop)"/>
+  <arg name="assist" default="false" doc="force_follower + command_mux on the simulated load cell (assist.launch)"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(arg model)"/>
@@ -44,6 +45,10 @@
     </include>
     <node name="demo_walk" pkg="quadruped_gait" type="demo_walk.py" output="screen" if="$(arg demo)"/>
   </group>
+  <include file="$(find quadruped_bringup)/launch/assist.launch" if="$(arg assist)">
+    <arg name="bridge" value="false"/>
+    <arg name="require_button" value="false"/>
+  </include>
   <node name="rviz" pkg="rviz" type="rviz" args="-d $(find quadruped_description)/rviz/quadruped.rviz" if="$(arg rviz)"
         required="false"/>
 </launch>

@@ -1,0 +1,24 @@
+<launch>
+  <!-- Force following: force_follower (load-cell force -> assist/cmd_vel) and command_mux (teleop over
+       follower over demo, under /estop -> /cmd_vel), parameters from config/assist.yaml (its sections
+       force_follower and command_mux are the nodes' private namespaces).
+       On the robot (robot.launch includes this) bridge:=true also starts the load cell bridge; in the
+       simulator (sim.launch assist:=true) bridge:=false: sim_node publishes /loadcell/force itself.
+
+       Arg bridge: the load cell bridge comes with the quadruped_loadcell package, as
+         <include file="$(find quadruped_bringup)/launch/loadcell.launch" if="$(arg bridge)"/>
+       which is wired in here when that launch file lands; until then bridge:=true starts no bridge. -->
+  <arg name="bridge" default="true" doc="start loadcell_bridge (launch/loadcell.launch) for the real load cell"/>
+  <arg name="config" default="$(find quadruped_bringup)/config/assist.yaml" doc="follower and mux parameters"/>
+  <arg name="mode" default="admittance" doc="force_follower mode: proportional (eq. 12), admittance, planar"/>
+  <arg name="require_button" default="true" doc="motion only while /loadcell/button is held (false in sim)"/>
+  <arg name="follower" default="true" doc="run force_follower"/>
+  <arg name="mux" default="true" doc="run command_mux (publishes /cmd_vel)"/>
+
+  <rosparam command="load" file="$(arg config)"/>
+  <node name="force_follower" pkg="quadruped_assist" type="force_follower" output="screen" if="$(arg follower)">
+    <param name="mode" value="$(arg mode)"/>
+    <param name="require_button" value="$(arg require_button)"/>
+  </node>
+  <node name="command_mux" pkg="quadruped_assist" type="command_mux" output="screen" if="$(arg mux)"/>
+</launch>
