@@ -155,7 +155,12 @@ class ForceFollowerNodeTest(unittest.TestCase):
         s = self.samples(10.0, 80)
         self.assertGreater(self.last_for(s).twist.linear.x, 0.1)
 
-        # Diagnostics report the mode and the latch.
+        # A gait period change retunes the sway filter to 2/T; diagnostics report it with the mode and latch.
+        gait.period = 0.4
+        self.gait_pub.publish(gait)
+        time.sleep(0.3)
+        with self.lock:
+            self.__class__.diag = []
         self.advance(1.2, step=0.01)
         time.sleep(0.3)
         with self.lock:
@@ -165,6 +170,7 @@ class ForceFollowerNodeTest(unittest.TestCase):
         self.assertEqual(keys.get("mode"), "admittance")
         self.assertIn("latched", keys)
         self.assertIn("force age [s]", keys)
+        self.assertAlmostEqual(float(keys["sway filter frequency [Hz]"]), 5.0, places=6)
 
 
 if __name__ == "__main__":
