@@ -22,6 +22,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/assist_launch.test)
   # Closed-loop force following in the simulator (walker human model, follower + mux + gait, lockstep).
   add_rostest(test/sim_assist_walker.test)
+  add_rostest(test/sim_assist_walker_proportional.test)
   # Simulator walking trials (lockstep, fixed seed; sim + ik + gait), measured on /sim/ground_truth.
   foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope_long_stance
           stand_still turn_left_05 turn_right_05)

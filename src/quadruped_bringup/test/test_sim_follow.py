@@ -18,6 +18,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist, WrenchStamped
 from nav_msgs.msg import Odometry
+from quadruped_msgs.msg import GaitState
 from std_msgs.msg import Bool, String
 
 
@@ -26,7 +27,7 @@ class SimFollow(unittest.TestCase):
         self.lock = threading.Lock()
         self.truth = []  # (t, x, y)
         self.forces = []  # (t, fx)
-        self.cmds = []  # vx
+        self.cmds = []  # (sim time of arrival, vx)
         self.active = set()
         self.fallen = False
         rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=100)
@@ -34,6 +35,9 @@ class SimFollow(unittest.TestCase):
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd, queue_size=100)
         rospy.Subscriber("mux/active", String, self.on_active)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
+        rospy.Subscriber("gait/state", GaitState, self.on_gait)
+        self.mode_at_start = None
+        self.start = rospy.get_param("~start_time")
 
     def on_truth(self, msg):
         p = msg.pose.pose.position
@@ -46,10 +50,14 @@ class SimFollow(unittest.TestCase):
 
     def on_cmd(self, msg):
         with self.lock:
-            self.cmds.append(msg.linear.x)
+            self.cmds.append((rospy.get_time(), msg.linear.x))
 
     def on_active(self, msg):
         self.active.add(msg.data)
+
+    def on_gait(self, msg):
+        if self.mode_at_start is None and msg.header.stamp.to_sec() >= self.start:
+            self.mode_at_start = msg.mode
 
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
@@ -69,14 +77,20 @@ class SimFollow(unittest.TestCase):
         with self.lock:
             window = [s for s in self.truth if t0 <= s[0] <= t1]
             f_window = [f for t, f in self.forces if t0 <= t <= t1]
-            vmax = max(self.cmds) if self.cmds else 0.0
+            c_window = [v for t, v in self.cmds if t0 <= t <= t1]
+            vmax = max(v for _, v in self.cmds) if self.cmds else 0.0
         self.assertGreater(len(window), 100, "too few ground-truth samples in the window")
         a, b = window[0], window[-1]
         v = math.hypot(b[1] - a[1], b[2] - a[2]) / (b[0] - a[0])
         f_mean = sum(f_window) / len(f_window)
-        print("sim_assist_walker: walker %.3f m/s, robot %.3f m/s (%.1f %%), mean push %.2f N, max /cmd_vel vx "
-              "%.3f m/s, mux inputs seen %s" % (v_walk, v, 100.0 * (v / v_walk - 1.0), f_mean, vmax,
-                                                sorted(self.active)))
+        f_std = math.sqrt(sum((f - f_mean) ** 2 for f in f_window) / len(f_window))
+        c_mean = sum(c_window) / max(1, len(c_window))
+        c_std = math.sqrt(sum((c - c_mean) ** 2 for c in c_window) / max(1, len(c_window)))
+        print("sim_assist_walker: walker %.3f m/s, robot %.3f m/s (%.1f %%), push %.2f +- %.2f N (std), /cmd_vel vx "
+              "%.4f +- %.4f m/s (std), max %.3f m/s, mux inputs seen %s" %
+              (v_walk, v, 100.0 * (v / v_walk - 1.0), f_mean, f_std, c_mean, c_std, vmax, sorted(self.active)))
+        self.assertIn(self.mode_at_start, ("standing", "walking"),
+                      "the gait was not standing when the walker started (nodes up too late?)")
         self.assertFalse(self.fallen, "the robot fell")
         self.assertIn("follower", self.active)
         self.assertGreater(b[1] - a[1], 0.0, "the robot must move forward (+x)")
