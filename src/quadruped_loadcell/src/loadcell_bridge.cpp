@@ -163,6 +163,10 @@ void LoadcellBridge::run()
         {
           last_sample_ = now;
           last_reading_ = r;
+          if (r.saturated)
+            last_saturated_ = now;
+          if (r.flags & LC_FLAG_NOT_READY)
+            last_not_ready_ = now;
           if (tare_.active())
           {
             const double counts = r.raw * Calibration::gainFactor((r.flags & LC_FLAG_GAIN_64) != 0);
@@ -245,8 +249,10 @@ void LoadcellBridge::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   const double rate = static_cast<double>(c.samples - at_report_.samples) / dt;
   const std::uint64_t crc = c.crc_errors - at_report_.crc_errors + c.len_errors - at_report_.len_errors;
   const std::uint64_t lost = c.lost - at_report_.lost;
-  const std::uint64_t saturated = c.saturated - at_report_.saturated;
-  const std::uint64_t not_ready = c.not_ready - at_report_.not_ready;
+  // Events stay in the summary for kEventHold, whatever the phase of the diagnostics period.
+  constexpr double kEventHold = 2.0;  // [s]
+  const bool saturated = last_saturated_ >= 0.0 && now - last_saturated_ <= kEventHold;
+  const bool not_ready = last_not_ready_ >= 0.0 && now - last_not_ready_ <= kEventHold;
   const bool grace = open_ && core_.inGrace(now);
   const double age = last_sample_ < 0.0 ? -1.0 : now - std::max(last_sample_, opened_at_);
   const double since_open = now - opened_at_;
@@ -254,12 +260,12 @@ void LoadcellBridge::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "streaming");
   if (!open_)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "port closed: " + last_error_);
+  else if (saturated)  // before "stale": a recent overload must not be hidden
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "saturated: the HX711 is at its limit (overload?)");
+  else if (not_ready)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "HX711 not ready (wiring, power)");
   else if (!grace && (age < 0.0 ? since_open : age) > nc_.stale_error)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "stale: no sample for " + std::to_string(age) + " s");
-  else if (saturated > 0)
-    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "saturated: the HX711 is at its limit (overload?)");
-  else if (not_ready > 0)
-    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "HX711 not ready (wiring, power)");
   else if (!grace && (age < 0.0 ? since_open : age) > nc_.stale_warn)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "late: no sample for " + std::to_string(age) + " s");
   else if (crc > 0 || lost > 0)

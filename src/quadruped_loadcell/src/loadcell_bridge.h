@@ -66,6 +66,7 @@ private:
   // Shared state (under mutex_):
   bool open_ = false;
   double opened_at_ = 0.0, last_sample_ = -1.0;
+  double last_saturated_ = -1.0, last_not_ready_ = -1.0;  // host time of the latest such sample
   std::string last_error_;
   std::uint64_t reopen_count_ = 0;
   Reading last_reading_;

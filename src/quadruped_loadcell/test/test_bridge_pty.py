@@ -63,10 +63,12 @@ class BridgePtyTest(unittest.TestCase):
         cls.sign = rospy.get_param('~calibration/sign')
         cls.lock = threading.Lock()
         cls.forces, cls.buttons, cls.saturated, cls.diag = [], [], [], []
-        rospy.Subscriber('/loadcell/force', WrenchStamped, cls._append(cls.forces), queue_size=1000)
-        rospy.Subscriber('/loadcell/button', Bool, cls._append(cls.buttons), queue_size=1000)
-        rospy.Subscriber('/loadcell/saturated', Bool, cls._append(cls.saturated), queue_size=1000)
-        rospy.Subscriber('/diagnostics', DiagnosticArray, cls._on_diag, queue_size=100)
+        subs = [rospy.Subscriber('/loadcell/force', WrenchStamped, cls._append(cls.forces), queue_size=1000),
+                rospy.Subscriber('/loadcell/button', Bool, cls._append(cls.buttons), queue_size=1000),
+                rospy.Subscriber('/loadcell/saturated', Bool, cls._append(cls.saturated), queue_size=1000),
+                rospy.Subscriber('/diagnostics', DiagnosticArray, cls._on_diag, queue_size=100)]
+        # Messages published before a subscriber is connected are not delivered: connect first.
+        cls.wait_until(lambda: all(s.get_num_connections() > 0 for s in subs), 'subscribed to the bridge')
         cls.pty = Pty(cls.port)
         cls.seq = 0
         cls.t_us = 0
@@ -214,7 +216,11 @@ class BridgePtyTest(unittest.TestCase):
         def flagged():
             with self.lock:
                 return any(d.level == DiagnosticStatus.ERROR and 'saturated' in d.message for d in self.diag[d0:])
-        self.wait_until(flagged, 'diagnostics report the saturation as an error', timeout=5.0)
+        try:
+            self.wait_until(flagged, 'diagnostics report the saturation as an error', timeout=5.0)
+        except AssertionError:
+            with self.lock:
+                raise AssertionError('no saturation error in %s' % [(d.level, d.message) for d in self.diag[d0:]])
 
     def _stream(self, raw_fn, stop):
         while not stop.is_set():

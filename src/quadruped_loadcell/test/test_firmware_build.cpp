@@ -32,7 +32,10 @@ TEST(Firmware, BuildsWithMakefileAndFits)
   int status = 0;
   const std::string build = FIRMWARE_TEST_BUILD;
   run("rm -rf '" + build + "'", &status);
-  const std::string log = run(std::string(MAKE_PROGRAM) + " -C '" FIRMWARE_SRC "' BUILD='" + build + "'", &status);
+  // A clean environment: under `make run_tests` the parent's MAKEFLAGS (-s, jobserver) would leak in.
+  const std::string log = run("env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL " + std::string(MAKE_PROGRAM) +
+                                  " -C '" FIRMWARE_SRC "' BUILD='" + build + "'",
+                              &status);
   ASSERT_EQ(0, status) << log;
   const std::string sizes = run(std::string(AVR_SIZE) + " -A '" + build + "/loadcell.elf'", &status);
   ASSERT_EQ(0, status) << sizes;
