@@ -2,18 +2,21 @@
 """rostest: loadcell_bridge fed through a pseudo-terminal created here.
 
 Every valid frame gives exactly one /loadcell/force with its value; garbage, bit flips and truncated
-frames give no crash, no wrong value and counted errors; tare; the port vanishing and coming back.
+frames give no crash, no wrong value and counted errors; tare; the port vanishing and coming back;
+the calibrate tool.
 """
 import math
 import os
 import random
 import select
+import subprocess
 import sys
 import threading
 import time
 import tty
 import unittest
 
+import roslib.packages
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -284,6 +287,36 @@ class BridgePtyTest(unittest.TestCase):
         d = {kv.key: kv.value for kv in self.fresh_diag().values}
         self.assertEqual('True', d['open'])
         self.assertGreaterEqual(int(d['sessions (opens)']), 2)
+
+
+    def test_6_calibrate_tool(self):
+        # calibrate --yes: tare on the still stream, then average under the "known" load.
+        tool = roslib.packages.find_node('quadruped_loadcell', 'calibrate')[0]
+        proc = subprocess.Popen([tool, '--force', '20.0', '--duration', '1.0', '--yes'], stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True)
+        still, load = 40000, 40000 - 10000  # sign -1: 10000 counts fewer is a push of 5 N at 0.5 mN/count
+        raw = [still]
+        stop = threading.Event()
+        th = threading.Thread(target=self._stream, args=(lambda: raw[0], stop))
+        th.start()
+        out = []
+        try:
+            for line in proc.stdout:
+                out.append(line)
+                if line.startswith('2/2'):
+                    raw[0] = load  # the tare is done: apply the load
+            proc.wait(timeout=WAIT)
+        finally:
+            stop.set()
+            th.join()
+        text = ''.join(out)
+        self.assertEqual(0, proc.returncode, text)
+        scales = [float(line.split()[1]) for line in out if line.strip().startswith('scale:')]
+        self.assertEqual(1, len(scales), text)
+        # Measured 5 N for a known 20 N: the scale was 4 times too small. The first samples after the
+        # switch may still be the unloaded value; the mean then reads a little low.
+        self.assertAlmostEqual(4.0 * self.scale, scales[0], delta=0.4 * self.scale)
+        self.assertIn('sign: -1', text)
 
 
 def lc_raw_max():
