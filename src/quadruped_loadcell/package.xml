@@ -28,7 +28,6 @@
   <build_depend>binutils-avr</build_depend>
   <build_depend>libsimavr-dev</build_depend>
   <build_depend>libelf-dev</build_depend>
-  <exec_depend>simavr</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
