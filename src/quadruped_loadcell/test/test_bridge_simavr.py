@@ -54,12 +54,18 @@ class BridgeSimavrTest(unittest.TestCase):
             time.sleep(0.05)
         runner = roslib.packages.find_node('quadruped_loadcell', 'loadcell_simavr')[0]
         sim = subprocess.Popen([runner, '--pty', rospy.get_param('~port'), '--profile', rospy.get_param('~profile'),
-                                '--scale', str(scale), '--offset', str(offset), '--sign', str(sign), '--speed', '1'])
+                                '--scale', str(scale), '--offset', str(offset), '--sign', str(sign), '--speed', '1'],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         try:
             self.run_profile(profile, scale, offset, sign, lock, forces, buttons, saturated, diag, end)
         finally:
             sim.terminate()
-            sim.wait()
+            out = sim.communicate(timeout=WAIT)[0]
+        # The emulated HX711's own account: every conversion read before the next one (the loop never
+        # blocks for a period), SCK never high for more than 60 us (no power-down).
+        done = [line for line in out.splitlines() if 'profile done' in line]
+        self.assertEqual(1, len(done), out)
+        self.assertIn('%d served, 0 overwritten, 0 power-downs' % len(profile), done[0])
 
     def run_profile(self, profile, scale, offset, sign, lock, forces, buttons, saturated, diag, end):
         expected = profile[SETTLING:]
