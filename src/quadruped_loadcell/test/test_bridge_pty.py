@@ -2,18 +2,21 @@
 """rostest: loadcell_bridge fed through a pseudo-terminal created here.
 
 Every valid frame gives exactly one /loadcell/force with its value; garbage, bit flips and truncated
-frames give no crash, no wrong value and counted errors; tare; the port vanishing and coming back.
+frames give no crash, no wrong value and counted errors; tare; the port vanishing and coming back;
+the calibrate tool.
 """
 import math
 import os
 import random
 import select
+import subprocess
 import sys
 import threading
 import time
 import tty
 import unittest
 
+import roslib.packages
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
@@ -63,10 +66,12 @@ class BridgePtyTest(unittest.TestCase):
         cls.sign = rospy.get_param('~calibration/sign')
         cls.lock = threading.Lock()
         cls.forces, cls.buttons, cls.saturated, cls.diag = [], [], [], []
-        rospy.Subscriber('/loadcell/force', WrenchStamped, cls._append(cls.forces), queue_size=1000)
-        rospy.Subscriber('/loadcell/button', Bool, cls._append(cls.buttons), queue_size=1000)
-        rospy.Subscriber('/loadcell/saturated', Bool, cls._append(cls.saturated), queue_size=1000)
-        rospy.Subscriber('/diagnostics', DiagnosticArray, cls._on_diag, queue_size=100)
+        subs = [rospy.Subscriber('/loadcell/force', WrenchStamped, cls._append(cls.forces), queue_size=1000),
+                rospy.Subscriber('/loadcell/button', Bool, cls._append(cls.buttons), queue_size=1000),
+                rospy.Subscriber('/loadcell/saturated', Bool, cls._append(cls.saturated), queue_size=1000),
+                rospy.Subscriber('/diagnostics', DiagnosticArray, cls._on_diag, queue_size=100)]
+        # Messages published before a subscriber is connected are not delivered: connect first.
+        cls.wait_until(lambda: all(s.get_num_connections() > 0 for s in subs), 'subscribed to the bridge')
         cls.pty = Pty(cls.port)
         cls.seq = 0
         cls.t_us = 0
@@ -214,7 +219,11 @@ class BridgePtyTest(unittest.TestCase):
         def flagged():
             with self.lock:
                 return any(d.level == DiagnosticStatus.ERROR and 'saturated' in d.message for d in self.diag[d0:])
-        self.wait_until(flagged, 'diagnostics report the saturation as an error', timeout=5.0)
+        try:
+            self.wait_until(flagged, 'diagnostics report the saturation as an error', timeout=5.0)
+        except AssertionError:
+            with self.lock:
+                raise AssertionError('no saturation error in %s' % [(d.level, d.message) for d in self.diag[d0:]])
 
     def _stream(self, raw_fn, stop):
         while not stop.is_set():
@@ -278,6 +287,36 @@ class BridgePtyTest(unittest.TestCase):
         d = {kv.key: kv.value for kv in self.fresh_diag().values}
         self.assertEqual('True', d['open'])
         self.assertGreaterEqual(int(d['sessions (opens)']), 2)
+
+
+    def test_6_calibrate_tool(self):
+        # calibrate --yes: tare on the still stream, then average under the "known" load.
+        tool = roslib.packages.find_node('quadruped_loadcell', 'calibrate')[0]
+        proc = subprocess.Popen([tool, '--force', '20.0', '--duration', '1.0', '--yes'], stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True)
+        still, load = 40000, 40000 - 10000  # sign -1: 10000 counts fewer is a push of 5 N at 0.5 mN/count
+        raw = [still]
+        stop = threading.Event()
+        th = threading.Thread(target=self._stream, args=(lambda: raw[0], stop))
+        th.start()
+        out = []
+        try:
+            for line in proc.stdout:
+                out.append(line)
+                if line.startswith('2/2'):
+                    raw[0] = load  # the tare is done: apply the load
+            proc.wait(timeout=WAIT)
+        finally:
+            stop.set()
+            th.join()
+        text = ''.join(out)
+        self.assertEqual(0, proc.returncode, text)
+        scales = [float(line.split()[1]) for line in out if line.strip().startswith('scale:')]
+        self.assertEqual(1, len(scales), text)
+        # Measured 5 N for a known 20 N: the scale was 4 times too small. The first samples after the
+        # switch may still be the unloaded value; the mean then reads a little low.
+        self.assertAlmostEqual(4.0 * self.scale, scales[0], delta=0.4 * self.scale)
+        self.assertIn('sign: -1', text)
 
 
 def lc_raw_max():
