@@ -89,7 +89,10 @@ class DynamixelNodeTest(unittest.TestCase):
         self.command = target
         self.wait(lambda: self.reached(target, 0.04), 30.0, 'the first command')
         with self.lock:
-            move = self.states[n0:]
+            # The profiled part of the move: once every joint is within startup_tolerance (0.03 rad) the profile is
+            # cleared and the last few hundredths of a radian are closed at full speed.
+            move = [s for s in self.states[n0:] if max(abs(p - t) for p, t in zip(s[1], target)) > 0.05]
+        self.assertGreater(len(move), 20)
         # Smooth start-up: never faster than the profile velocity (reported velocity and position over 0.1 s).
         vmax = max(abs(v) for s in move for v in s[2])
         self.assertLess(vmax, 1.2 * STARTUP_VELOCITY, 'start-up move too fast: %.2f rad/s' % vmax)
