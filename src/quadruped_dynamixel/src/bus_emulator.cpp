@@ -140,8 +140,9 @@ void BusEmulator::receive(const std::uint8_t* data, std::size_t n, double t, int
       continue;
     }
     ++counters_.requests;
-    // The request's last byte reaches the servos one wire time after the host wrote it.
-    cursor_ = std::max(cursor_, t + wire(packet_.payload.size() + 10));
+    // The request goes out once the bus is free (e.g. after the previous Sync Write) and reaches the servos one
+    // wire time later.
+    cursor_ = std::max(cursor_, t) + wire(packet_.payload.size() + 10);
     advance(t);
     handle(packet_, t);
   }
@@ -427,10 +428,7 @@ double BusEmulator::takeOutput(double t, std::vector<std::uint8_t>& out)
     out_.pop_front();
   }
   if (out_.empty())
-  {
-    cursor_ = std::min(cursor_, t);
     return std::numeric_limits<double>::infinity();
-  }
   return out_.front().when;
 }
 
