@@ -1,5 +1,5 @@
 // dynamixel_setup: find servos at any ID and baud rate, and give one servo the ID and baud of the mapping.
-//   dynamixel_setup scan   --port P [--bauds 57600,1000000,...]
+//   dynamixel_setup scan   --port P [--bauds 57600,1000000,...] [--timeout-margin S]
 //   dynamixel_setup assign --port P (--id N --baud B | --config dynamixel.yaml --joint NAME)
 // assign expects exactly one servo on the bus (connect the new servo alone; XM430s ship as ID 1 at 57600).
 #include "quadruped_dynamixel/bus.h"
@@ -32,10 +32,13 @@ std::vector<int> allBauds()
   return {57600, 1000000, 3000000, 4000000, 2000000, 4500000, 115200, 9600};
 }
 
+double g_margin = 0.0005;  // [s] --timeout-margin: extra reply timeout (slow adapters, loaded machines)
+
 std::vector<Found> scan(SerialPort& port, const std::vector<int>& bauds)
 {
   std::vector<Found> found;
   BusOptions o;
+  o.timeout_margin = g_margin;
   o.return_delay = 0.0005;  // factory Return Delay Time
   o.retries = 0;
   Bus bus(port, o);
@@ -85,6 +88,8 @@ int main(int argc, char** argv)
     return usage();
   try
   {
+    if (a.count("--timeout-margin"))
+      g_margin = std::stod(a["--timeout-margin"]);
     SerialPort port(a["--port"], 57600);
     std::vector<int> bauds = allBauds();
     if (a.count("--bauds"))
@@ -128,6 +133,7 @@ int main(int argc, char** argv)
     port.setBaud(f.baud);
     BusOptions o;
     o.return_delay = 0.0005;
+    o.timeout_margin = g_margin;
     Bus bus(port, o);
     std::uint8_t err = 0;
     auto must = [&](Result r, const std::string& what) {

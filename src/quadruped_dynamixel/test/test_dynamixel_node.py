@@ -136,6 +136,17 @@ class DynamixelNodeTest(unittest.TestCase):
         self.command = target
         self.wait(lambda: self.reached(target, 0.04), 30.0, 'the first command')
 
+    def case_slow_bus(self):
+        # 1 Mbps: 3.5 ms of wire time per cycle. The node keeps running below 300 Hz and says so (the estimate, not a
+        # measured figure, is asserted).
+        self.start()
+        target = pose(0.0, -0.8)
+        self.command = target
+        self.wait(lambda: self.bus and 'bus too slow' in self.bus_msg, 30.0, 'the bus-too-slow warning')
+        self.assertEqual(self.bus_level, 1)
+        self.assertLess(float(self.bus['achievable rate [Hz]']), 300.0)
+        self.wait(lambda: self.reached(target, 0.04), 30.0, 'the first command')
+
     def case_corrupt(self):
         self.start()
         self.command = pose(0.0, -0.8)
