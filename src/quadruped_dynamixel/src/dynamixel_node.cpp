@@ -272,7 +272,10 @@ void DynamixelNode::loop()
     next += period;
     const auto now = Clock::now();
     if (next < now)
+    {
       next = now;
+      std::this_thread::yield();  // let the diagnostics, e-stop and service callbacks take the bus lock
+    }
     else
       std::this_thread::sleep_until(next);
   }

@@ -8,8 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
+#include <thread>
 
 using namespace quadruped_dynamixel;
 
@@ -308,4 +310,35 @@ TEST(DriverOverPty, HardwareErrorIsReported)
   EXPECT_EQ(r.driver->joints()[5].hw_error, 0x04);
   EXPECT_NE(r.driver->fault().find("overheating"), std::string::npos);
   EXPECT_FALSE(r.driver->torqueOn());
+}
+
+TEST(BusOverPty, LateReplyTimesOutAndIsNotTakenForTheNext)
+{
+  Rig r(fastBus());
+  std::uint16_t model = 0;
+  std::uint8_t fw = 0, err = 0;
+  for (std::uint8_t id = 1; id <= 12; ++id)
+    ASSERT_EQ(r.bus.write1(id, xm430::kReturnDelayTime, 0, &err), Result::kOk);
+  EmulatorFaults f;
+  f.late = 1.0;
+  f.late_by = 0.1;  // far beyond the 20 ms test allowance
+  r.emu.with([&](BusEmulator& e) {
+    e.setFaults(f);
+    return 0;
+  });
+  r.bus.options().retries = 0;
+  std::vector<std::uint8_t> data;
+  EXPECT_EQ(r.bus.read(3, xm430::kPresentPosition, 4, data, &err), Result::kTimeout);
+  r.emu.with([](BusEmulator& e) {
+    e.setFaults(EmulatorFaults());
+    return 0;
+  });
+  // The late Present Position reply arrives during this exchange: it must not be taken for the Model Number.
+  std::this_thread::sleep_for(std::chrono::milliseconds(90));
+  ASSERT_EQ(r.bus.read(3, xm430::kModelNumber, 2, data, &err), Result::kOk);
+  EXPECT_EQ(protocol::getU16(data.data()), xm430::kModelNumberW210);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(r.bus.ping(3, &model, &fw, &err), Result::kOk);
+  EXPECT_EQ(model, xm430::kModelNumberW210);
+  EXPECT_GE(r.bus.counters().timeouts, 1u);
 }
