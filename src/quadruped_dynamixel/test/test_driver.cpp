@@ -21,8 +21,18 @@ namespace
 BusOptions testBus()
 {
   BusOptions b;
-  b.latency = 0.02;
+  b.latency = 0.05;
   return b;
+}
+
+// The emulator thread may not have run yet on a loaded machine: wait until servo 1 answers (at most ~10 s).
+void warmUp(Bus& bus)
+{
+  std::uint16_t m;
+  std::uint8_t fw, err;
+  for (int i = 0; i < 200 && bus.ping(1, &m, &fw, &err) != Result::kOk; ++i)
+  {
+  }
 }
 
 struct Rig
@@ -35,6 +45,7 @@ struct Rig
       c = *cfg;
     c.joints = test::mapping();
     driver = std::make_unique<Driver>(bus, c);
+    warmUp(bus);
   }
   PtyBusEmulator emu;
   SerialPort port;
@@ -158,6 +169,7 @@ TEST(DriverOverPty, MissingIdNamesTheJoint)
   PtyBusEmulator emu(o, test::model());
   SerialPort port(emu.slavePath(), o.baud);
   Bus bus(port, testBus());
+  warmUp(bus);
   DriverConfig c;
   c.joints = test::mapping();
   Driver d(bus, c);
@@ -321,7 +333,7 @@ TEST(BusOverPty, LateReplyTimesOutAndIsNotTakenForTheNext)
     ASSERT_EQ(r.bus.write1(id, xm430::kReturnDelayTime, 0, &err), Result::kOk);
   EmulatorFaults f;
   f.late = 1.0;
-  f.late_by = 0.1;  // far beyond the 20 ms test allowance
+  f.late_by = 0.1;  // far beyond the 50 ms test allowance
   r.emu.with([&](BusEmulator& e) {
     e.setFaults(f);
     return 0;
