@@ -2,12 +2,13 @@ cmake_minimum_required(VERSION 3.10)
 project(quadruped_assist)
 
 find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater geometry_msgs nodelet pluginlib
-                                        quadruped_msgs roscpp std_msgs std_srvs)
+                                        quadruped_common quadruped_msgs roscpp std_msgs std_srvs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nodelet quadruped_msgs roscpp std_msgs std_srvs)
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nodelet quadruped_common quadruped_msgs roscpp
+                 std_msgs std_srvs)
 
 set(warnings -Wall -Wextra -Werror)
 include_directories(include)
@@ -17,6 +18,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_core src/command_mux.cpp src/filters.cpp src/force_follower.cpp)
 target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${warnings})
+target_link_libraries(${PROJECT_NAME}_core ${quadruped_common_LIBRARIES})
 
 # ROS wrappers (one class each) as one nodelet library; the executables are 5-line mains.
 add_library(${PROJECT_NAME}_nodelet src/command_mux_nodelet.cpp src/command_mux_ros.cpp

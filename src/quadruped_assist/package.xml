@@ -18,6 +18,7 @@
   <depend>geometry_msgs</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>quadruped_common</depend>
   <depend>quadruped_msgs</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>

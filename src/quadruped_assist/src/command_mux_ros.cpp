@@ -1,5 +1,7 @@
 #include "command_mux_ros.h"
 
+#include <quadruped_common/ros_params.h>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -50,8 +52,9 @@ CommandMuxRos::CommandMuxRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   {
     throw std::invalid_argument("command_mux: invalid parameter " + where + ": " + e.what());
   }
-  double idle_rate = 10.0;
-  pnh_.param("idle_rate", idle_rate, idle_rate);
+  double idle_rate = 10.0;  // [Hz]
+  quadruped_common::optional(pnh_, "idle_rate", idle_rate);
+  quadruped_common::warnUnknownParams(pnh_, {"inputs", "idle_rate"});
   if (!std::isfinite(idle_rate) || !(idle_rate > 0.0))
     throw std::invalid_argument("command_mux: ~idle_rate must be > 0 Hz");
 

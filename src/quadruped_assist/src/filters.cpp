@@ -5,12 +5,12 @@
 #include <complex>
 #include <stdexcept>
 
-#include "validation.h"
+#include "quadruped_common/validate.h"
 
 namespace quadruped_assist
 {
-using detail::requireNonNegative;
-using detail::requirePositive;
+using quadruped_common::requireNonNegative;
+using quadruped_common::requirePositive;
 
 void Biquad::setPassThrough()
 {

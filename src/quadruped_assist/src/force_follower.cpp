@@ -6,12 +6,12 @@
 #include <limits>
 #include <stdexcept>
 
-#include "validation.h"
+#include "quadruped_common/validate.h"
 
 namespace quadruped_assist
 {
-using detail::requireNonNegative;
-using detail::requirePositive;
+using quadruped_common::requireNonNegative;
+using quadruped_common::requirePositive;
 
 FollowerMode followerModeFromString(const std::string& name)
 {

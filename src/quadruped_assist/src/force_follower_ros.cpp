@@ -1,29 +1,37 @@
 #include "force_follower_ros.h"
 
+#include <quadruped_common/ros_params.h>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace quadruped_assist
 {
 namespace
 {
+using quadruped_common::optional;
+
 template <typename T>
-T param(const ros::NodeHandle& pnh, const std::string& key, const T& fallback)
+T param(const ros::NodeHandle& pnh, const std::string& key, T value)
 {
-  T value;
-  pnh.param<T>(key, value, fallback);
+  optional(pnh, key, value);
   return value;
 }
+
+const char* const kAxisKeys[] = {"gain",      "mass",      "deadband", "hysteresis",    "max_speed",
+                                 "max_accel", "max_decel", "f_max",    "allow_reverse", "max_reverse_speed"};
 
 AxisConfig loadAxis(const ros::NodeHandle& pnh, const std::string& ns, AxisConfig a, bool reverse_option)
 {
   AdmittanceConfig& ad = a.admittance;
-  ad.gain = param(pnh, ns + "/gain", ad.gain);
-  ad.mass = param(pnh, ns + "/mass", ad.mass);
-  ad.max_forward = param(pnh, ns + "/max_speed", ad.max_forward);
+  optional(pnh, ns + "/gain", ad.gain);
+  optional(pnh, ns + "/mass", ad.mass);
+  optional(pnh, ns + "/max_speed", ad.max_forward);
   if (reverse_option)
   {
+    // The core's max_backward is 0 (forward only); the reverse limit is used only when enabled.
     const bool reverse = param(pnh, ns + "/allow_reverse", false);
     const double max_reverse = param(pnh, ns + "/max_reverse_speed", 0.1);
     ad.max_backward = reverse ? max_reverse : 0.0;
@@ -32,12 +40,39 @@ AxisConfig loadAxis(const ros::NodeHandle& pnh, const std::string& ns, AxisConfi
   {
     ad.max_backward = ad.max_forward;  // lateral and yaw: symmetric
   }
-  ad.max_accel = param(pnh, ns + "/max_accel", ad.max_accel);
-  ad.max_decel = param(pnh, ns + "/max_decel", ad.max_decel);
-  a.deadband = param(pnh, ns + "/deadband", a.deadband);
-  a.hysteresis = param(pnh, ns + "/hysteresis", a.hysteresis);
-  a.limit = param(pnh, ns + "/f_max", a.limit);
+  optional(pnh, ns + "/max_accel", ad.max_accel);
+  optional(pnh, ns + "/max_decel", ad.max_decel);
+  optional(pnh, ns + "/deadband", a.deadband);
+  optional(pnh, ns + "/hysteresis", a.hysteresis);
+  optional(pnh, ns + "/f_max", a.limit);
   return a;
+}
+
+std::vector<std::string> knownFollowerParams()
+{
+  std::vector<std::string> known = {"mode",
+                                    "frame",
+                                    "require_button",
+                                    "sample_period",
+                                    "stale_periods",
+                                    "timeout_periods",
+                                    "min_timeout",
+                                    "gait_period",
+                                    "clock_jump_back",
+                                    "timer_rate",
+                                    "hold_zero",
+                                    "max_yaw_rate",
+                                    "sway_filter/type",
+                                    "sway_filter/q",
+                                    "sway_filter/lowpass_ratio",
+                                    "sway_filter/max_fraction",
+                                    "turn/enabled",
+                                    "turn/max_rate",
+                                    "turn/timeout"};
+  for (const char* axis : {"push", "lateral", "yaw"})
+    for (const char* key : kAxisKeys)
+      known.push_back(std::string(axis) + "/" + key);
+  return known;
 }
 }  // namespace
 
@@ -49,20 +84,20 @@ FollowerConfig loadFollowerConfig(const ros::NodeHandle& pnh)
   c.lateral = loadAxis(pnh, "lateral", c.lateral, false);
   c.yaw = loadAxis(pnh, "yaw", c.yaw, false);
   c.sway.type = swayFilterTypeFromString(param<std::string>(pnh, "sway_filter/type", swayFilterTypeName(c.sway.type)));
-  c.sway.q = param(pnh, "sway_filter/q", c.sway.q);
-  c.sway.lowpass_ratio = param(pnh, "sway_filter/lowpass_ratio", c.sway.lowpass_ratio);
-  c.sway.max_fraction = param(pnh, "sway_filter/max_fraction", c.sway.max_fraction);
-  c.gait_period = param(pnh, "gait_period", c.gait_period);
-  c.sample_period = param(pnh, "sample_period", c.sample_period);
-  c.stale_periods = param(pnh, "stale_periods", c.stale_periods);
-  c.timeout_periods = param(pnh, "timeout_periods", c.timeout_periods);
-  c.min_timeout = param(pnh, "min_timeout", c.min_timeout);
-  c.require_button = param(pnh, "require_button", c.require_button);
-  c.turn_input = param(pnh, "turn/enabled", c.turn_input);
-  c.max_turn_rate = param(pnh, "turn/max_rate", c.max_turn_rate);
-  c.turn_timeout = param(pnh, "turn/timeout", c.turn_timeout);
-  c.max_yaw_rate = param(pnh, "max_yaw_rate", c.max_yaw_rate);
-  c.clock_jump_back = param(pnh, "clock_jump_back", c.clock_jump_back);
+  optional(pnh, "sway_filter/q", c.sway.q);
+  optional(pnh, "sway_filter/lowpass_ratio", c.sway.lowpass_ratio);
+  optional(pnh, "sway_filter/max_fraction", c.sway.max_fraction);
+  optional(pnh, "gait_period", c.gait_period);
+  optional(pnh, "sample_period", c.sample_period);
+  optional(pnh, "stale_periods", c.stale_periods);
+  optional(pnh, "timeout_periods", c.timeout_periods);
+  optional(pnh, "min_timeout", c.min_timeout);
+  optional(pnh, "require_button", c.require_button);
+  optional(pnh, "turn/enabled", c.turn_input);
+  optional(pnh, "turn/max_rate", c.max_turn_rate);
+  optional(pnh, "turn/timeout", c.turn_timeout);
+  optional(pnh, "max_yaw_rate", c.max_yaw_rate);
+  optional(pnh, "clock_jump_back", c.clock_jump_back);
   validate(c);
   return c;
 }
@@ -79,6 +114,7 @@ ForceFollowerRos::ForceFollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, cons
   {
     throw std::invalid_argument("force_follower: invalid parameter " + pnh_.getNamespace() + ": " + e.what());
   }
+  quadruped_common::warnUnknownParams(pnh_, knownFollowerParams());
   follower_ = std::make_unique<ForceFollower>(config);
   frame_ = param<std::string>(pnh_, "frame", "loadcell_link");
   hold_zero_ = param(pnh_, "hold_zero", hold_zero_);
