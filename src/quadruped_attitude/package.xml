@@ -14,6 +14,7 @@
   <depend>eigen</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>quadruped_common</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
 

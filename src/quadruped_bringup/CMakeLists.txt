@@ -17,6 +17,9 @@ if(CATKIN_ENABLE_TESTING)
   # gait_node / its nodelet with gait.yaml (quadruped_gait's interface test).
   add_rostest(test/gait_node.test)
   add_rostest(test/gait_nodelet.test)
+  # ik_node / its nodelet with ik.yaml (quadruped_ik's test_ik_node, built by quadruped_ik's tests).
+  add_rostest(test/ik_node.test)
+  add_rostest(test/ik_nodelet.test)
   # Simulator walking trials (lockstep, fixed seed; sim + ik + gait), measured on /sim/ground_truth.
   foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope_long_stance
           stand_still turn_left_05 turn_right_05)

@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.10)
 project(quadruped_gait)
 
 find_package(catkin REQUIRED COMPONENTS diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs nodelet
-                                        pluginlib quadruped_ik quadruped_msgs roscpp roslib sensor_msgs std_srvs
-                                        tf2_ros urdf visualization_msgs)
+                                        pluginlib quadruped_common quadruped_ik quadruped_msgs roscpp roslib
+                                        sensor_msgs std_srvs tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 
 generate_dynamic_reconfigure_options(cfg/Gait.cfg)
@@ -11,8 +11,8 @@ generate_dynamic_reconfigure_options(cfg/Gait.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs nodelet quadruped_ik quadruped_msgs
-                 roscpp sensor_msgs std_srvs tf2_ros urdf visualization_msgs
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs nav_msgs nodelet quadruped_common quadruped_ik
+                 quadruped_msgs roscpp sensor_msgs std_srvs tf2_ros visualization_msgs
   DEPENDS EIGEN3
 )
 
@@ -24,6 +24,7 @@ add_library(${PROJECT_NAME}_core src/command_filter.cpp src/foot_trajectory.cpp 
                                  src/heading.cpp src/phase_generator.cpp)
 target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(${PROJECT_NAME}_core ${quadruped_common_LIBRARIES})
 
 # ROS wrapper, shared by the node and the nodelet.
 add_library(${PROJECT_NAME}_ros src/gait_ros.cpp)
@@ -58,7 +59,7 @@ catkin_install_python(PROGRAMS scripts/demo_walk.py scripts/ground_truth_to_imu.
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_gait_core test/main.cpp test/test_command_heading.cpp test/test_foot_trajectory.cpp
+  catkin_add_gtest(test_gait_core test/test_main.cpp test/test_command_heading.cpp test/test_foot_trajectory.cpp
                    test/test_gait_controller.cpp test/test_phase_generator.cpp)
   target_compile_options(test_gait_core PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(test_gait_core ${PROJECT_NAME}_core)

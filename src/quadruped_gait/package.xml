@@ -15,6 +15,7 @@
   <depend>nav_msgs</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>quadruped_common</depend>
   <depend>quadruped_ik</depend>
   <depend>quadruped_msgs</depend>
   <depend>roscpp</depend>
@@ -22,13 +23,14 @@
   <depend>sensor_msgs</depend>
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>
-  <depend>urdf</depend>
   <depend>visualization_msgs</depend>
 
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>rospy</exec_depend>
 
+  <test_depend>python3-yaml</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>tf2_msgs</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -20,6 +20,7 @@
   <depend>nodelet</depend>
   <depend>orocos_kdl</depend>
   <depend>pluginlib</depend>
+  <depend>quadruped_common</depend>
   <depend>quadruped_msgs</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>

@@ -1,5 +1,7 @@
 #include "quadruped_attitude/attitude_filter.h"
 
+#include <quadruped_common/validate.h>
+
 #include <Eigen/LU>
 
 #include <cmath>
@@ -33,55 +35,23 @@ bool finite(const Eigen::Vector3d& v)
   return v.allFinite();
 }
 
+// The common validators, with the parameter named as the filter's YAML key.
 void requirePositive(double v, const char* name)
 {
-  if (!(v > 0.0) || !std::isfinite(v))
-  {
-    std::ostringstream s;
-    s << "attitude filter parameter " << name << " must be > 0 and finite, got " << v;
-    throw std::invalid_argument(s.str());
-  }
+  quadruped_common::requirePositive(v, std::string("attitude filter parameter ") + name);
 }
 
 void requireNonNegative(double v, const char* name)
 {
-  if (!(v >= 0.0) || !std::isfinite(v))
-  {
-    std::ostringstream s;
-    s << "attitude filter parameter " << name << " must be >= 0 and finite, got " << v;
-    throw std::invalid_argument(s.str());
-  }
+  quadruped_common::requireNonNegative(v, std::string("attitude filter parameter ") + name);
 }
 }  // namespace
-
-double yawFromQuaternion(const Eigen::Quaterniond& q)
-{
-  // Paper eq. (10), with Z = [z_w, z_x, z_y, z_z].
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
-double rollFromQuaternion(const Eigen::Quaterniond& q)
-{
-  return std::atan2(2.0 * (q.w() * q.x() + q.y() * q.z()), 1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
-}
-
-double pitchFromQuaternion(const Eigen::Quaterniond& q)
-{
-  const double s = 2.0 * (q.w() * q.y() - q.z() * q.x());
-  return std::asin(std::max(-1.0, std::min(1.0, s)));
-}
 
 Eigen::Quaterniond quaternionFromRpy(double roll, double pitch, double yaw)
 {
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
-}
-
-double wrapAngle(double a)
-{
-  a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
 }
 
 void validate(const AttitudeFilterParams& p)

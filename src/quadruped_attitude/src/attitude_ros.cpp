@@ -1,5 +1,8 @@
 #include "quadruped_attitude/attitude_ros.h"
 
+#include <quadruped_common/ros_params.h>
+#include <quadruped_common/validate.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,40 +13,13 @@ namespace
 {
 void param(const ros::NodeHandle& pnh, const std::string& name, double* v)
 {
-  pnh.param(name, *v, *v);
+  quadruped_common::optional(pnh, name, *v);
 }
 }  // namespace
 
-std::vector<std::string> warnUnknownParams(const ros::NodeHandle& pnh, const std::vector<std::string>& known)
-{
-  std::vector<std::string> names, unknown;
-  ros::param::getParamNames(names);
-  const std::string prefix = pnh.getNamespace() + "/";
-  for (const std::string& n : names)
-  {
-    if (n.compare(0, prefix.size(), prefix) != 0)
-    {
-      continue;
-    }
-    const std::string key = n.substr(prefix.size());
-    bool ok = false;
-    for (const std::string& k : known)
-    {
-      // "calibration/" style entries accept everything below them.
-      ok = ok || key == k || (!k.empty() && k.back() == '/' && key.compare(0, k.size(), k) == 0);
-    }
-    if (!ok)
-    {
-      unknown.push_back(key);
-      ROS_WARN("%s: unknown parameter %s ignored (typo?)", pnh.getNamespace().c_str(), n.c_str());
-    }
-  }
-  return unknown;
-}
-
 AttitudeFilterParams loadFilterParams(const ros::NodeHandle& pnh)
 {
-  AttitudeFilterParams p;  // documented defaults, overridden by attitude.yaml
+  AttitudeFilterParams p;  // the documented defaults (attitude_filter.h); attitude.yaml may override them
   param(pnh, "gravity", &p.gravity);
   param(pnh, "gyro_noise_density", &p.gyro_noise_density);
   param(pnh, "gyro_bias_random_walk", &p.gyro_bias_random_walk);
@@ -62,7 +38,7 @@ AttitudeFilterParams loadFilterParams(const ros::NodeHandle& pnh)
   param(pnh, "rest_accel_variance", &p.rest_accel_variance);
   param(pnh, "rest_gyro_rate", &p.rest_gyro_rate);
   param(pnh, "rest_accel_deviation", &p.rest_accel_deviation);
-  pnh.param("use_mag", p.use_mag, p.use_mag);
+  quadruped_common::optional(pnh, "use_mag", p.use_mag);
   param(pnh, "mag_yaw_sigma", &p.mag_yaw_sigma);
   param(pnh, "magnetic_declination", &p.magnetic_declination);
   param(pnh, "mag_reference_norm", &p.mag_reference_norm);
@@ -79,45 +55,43 @@ AttitudeFilterParams loadFilterParams(const ros::NodeHandle& pnh)
 AttitudeRos::AttitudeRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh)
 {
   filter_ = std::make_unique<AttitudeFilter>(loadFilterParams(pnh_));
-  double expected_rate = 200.0;  // [Hz] of /imu/data_raw
-  pnh_.param("expected_rate", expected_rate, expected_rate);
-  pnh_.param("stale_timeout", stale_timeout_, stale_timeout_);
-  pnh_.param("frame_id", frame_id_, std::string());  // empty: keep the input's frame (imu_link)
-  if (!(expected_rate > 0.0) || !(stale_timeout_ > 0.0))
-  {
-    throw std::invalid_argument("attitude_node: expected_rate and stale_timeout must be > 0");
-  }
-  const std::vector<std::string> unknown = warnUnknownParams(pnh_, {"gravity",
-                                                                    "gyro_noise_density",
-                                                                    "gyro_bias_random_walk",
-                                                                    "accel_noise_sigma",
-                                                                    "accel_adaptive_gain",
-                                                                    "accel_reject_threshold",
-                                                                    "initial_tilt_sigma",
-                                                                    "initial_yaw_sigma",
-                                                                    "initial_yaw_sigma_mag",
-                                                                    "initial_bias_sigma",
-                                                                    "init_duration",
-                                                                    "max_initial_bias",
-                                                                    "max_dt",
-                                                                    "rest_window",
-                                                                    "rest_gyro_variance",
-                                                                    "rest_accel_variance",
-                                                                    "rest_gyro_rate",
-                                                                    "rest_accel_deviation",
-                                                                    "use_mag",
-                                                                    "mag_yaw_sigma",
-                                                                    "magnetic_declination",
-                                                                    "mag_reference_norm",
-                                                                    "mag_reference_dip",
-                                                                    "mag_norm_tolerance",
-                                                                    "mag_dip_tolerance",
-                                                                    "mag_innovation_gate",
-                                                                    "mag_reject_timeout",
-                                                                    "mag_reacquire_yaw_sigma",
-                                                                    "expected_rate",
-                                                                    "stale_timeout",
-                                                                    "frame_id"});
+  double expected_rate = expected_rate_;
+  quadruped_common::optional(pnh_, "expected_rate", expected_rate);
+  quadruped_common::optional(pnh_, "stale_timeout", stale_timeout_);
+  quadruped_common::optional(pnh_, "frame_id", frame_id_);
+  quadruped_common::requirePositive(expected_rate, "attitude_node: parameter expected_rate [Hz]");
+  quadruped_common::requirePositive(stale_timeout_, "attitude_node: parameter stale_timeout [s]");
+  const std::vector<std::string> unknown = quadruped_common::warnUnknownParams(pnh_, {"gravity",
+                                                                                      "gyro_noise_density",
+                                                                                      "gyro_bias_random_walk",
+                                                                                      "accel_noise_sigma",
+                                                                                      "accel_adaptive_gain",
+                                                                                      "accel_reject_threshold",
+                                                                                      "initial_tilt_sigma",
+                                                                                      "initial_yaw_sigma",
+                                                                                      "initial_yaw_sigma_mag",
+                                                                                      "initial_bias_sigma",
+                                                                                      "init_duration",
+                                                                                      "max_initial_bias",
+                                                                                      "max_dt",
+                                                                                      "rest_window",
+                                                                                      "rest_gyro_variance",
+                                                                                      "rest_accel_variance",
+                                                                                      "rest_gyro_rate",
+                                                                                      "rest_accel_deviation",
+                                                                                      "use_mag",
+                                                                                      "mag_yaw_sigma",
+                                                                                      "magnetic_declination",
+                                                                                      "mag_reference_norm",
+                                                                                      "mag_reference_dip",
+                                                                                      "mag_norm_tolerance",
+                                                                                      "mag_dip_tolerance",
+                                                                                      "mag_innovation_gate",
+                                                                                      "mag_reject_timeout",
+                                                                                      "mag_reacquire_yaw_sigma",
+                                                                                      "expected_rate",
+                                                                                      "stale_timeout",
+                                                                                      "frame_id"});
   for (const std::string& u : unknown)
   {
     unknown_params_ += (unknown_params_.empty() ? "" : ", ") + u;
@@ -160,6 +134,8 @@ AttitudeRos::AttitudeRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
     c.mag_innovation_gate = p.mag_innovation_gate;
     c.mag_reject_timeout = p.mag_reject_timeout;
     reconfigure_server_->updateConfig(c);
+    // The .cfg's defaults are placeholders (the bounds): the loaded values are the defaults too.
+    reconfigure_server_->setConfigDefault(c);
   }
   reconfigure_server_->setCallback([this](AttitudeFilterConfig& c, uint32_t level) {
     reconfigure(c, level);

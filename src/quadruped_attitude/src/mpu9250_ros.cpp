@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "quadruped_attitude/attitude_filter.h"
-#include "quadruped_attitude/attitude_ros.h"
 #include "quadruped_attitude/linux_i2c.h"
+
+#include <quadruped_common/ros_params.h>
 
 namespace quadruped_attitude
 {
@@ -19,14 +19,14 @@ namespace
 {
 Eigen::Vector3d vectorParam(const ros::NodeHandle& pnh, const std::string& name, const Eigen::Vector3d& def)
 {
-  std::vector<double> v;
-  if (!pnh.getParam(name, v))
+  std::vector<double> v(def.data(), def.data() + 3);
+  try
   {
-    return def;
+    quadruped_common::optionalVector(pnh, name, 3, v);
   }
-  if (v.size() != 3)
+  catch (const std::runtime_error& e)
   {
-    throw std::invalid_argument("mpu9250_node: parameter " + name + " must be a list of 3 numbers");
+    throw std::invalid_argument(std::string("mpu9250_node: ") + e.what());
   }
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
@@ -76,7 +76,11 @@ Mpu9250Ros::Mpu9250Ros(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   pnh_.param("frame_id", frame_id_, frame_id_);
   pnh_.param("reconnect_period", reconnect_period_, reconnect_period_);
   const Eigen::Vector3d rpy = vectorParam(pnh_, "mounting_rpy", Eigen::Vector3d::Zero());
-  mounting_ = quaternionFromRpy(rpy.x(), rpy.y(), rpy.z()).toRotationMatrix();
+  // REP-103 fixed-axis roll, pitch, yaw of the chip in imu_link: R = Rz(yaw) Ry(pitch) Rx(roll).
+  mounting_ =
+      (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   pnh_.param("apply_calibration", apply_calibration_, apply_calibration_);
   calibration_ = loadCalibration(pnh_);
   double gyro_density = 1.75e-4, accel_density = 2.94e-3, mag_noise = 0.6e-6;  // MPU-9250 / AK8963 datasheet
@@ -97,27 +101,27 @@ Mpu9250Ros::Mpu9250Ros(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   mag_variance_ = mag_noise * mag_noise;
   group_delay_ = subtract_delay ? regs.group_delay_s : 0.0;
 
-  warnUnknownParams(pnh_, {"i2c_device",
-                           "address",
-                           "accel_range",
-                           "gyro_range",
-                           "sample_rate",
-                           "dlpf_hz",
-                           "use_mag",
-                           "mag_rate",
-                           "max_retries",
-                           "frame_id",
-                           "reconnect_period",
-                           "mounting_rpy",
-                           "apply_calibration",
-                           "calibration/",
-                           "gyro_noise_density",
-                           "accel_noise_density",
-                           "mag_noise",
-                           "stamp_subtract_filter_delay",
-                           "sim_accel",
-                           "sim_gyro",
-                           "sim_mag"});
+  quadruped_common::warnUnknownParams(pnh_, {"i2c_device",
+                                             "address",
+                                             "accel_range",
+                                             "gyro_range",
+                                             "sample_rate",
+                                             "dlpf_hz",
+                                             "use_mag",
+                                             "mag_rate",
+                                             "max_retries",
+                                             "frame_id",
+                                             "reconnect_period",
+                                             "mounting_rpy",
+                                             "apply_calibration",
+                                             "calibration/",
+                                             "gyro_noise_density",
+                                             "accel_noise_density",
+                                             "mag_noise",
+                                             "stamp_subtract_filter_delay",
+                                             "sim_accel",
+                                             "sim_gyro",
+                                             "sim_mag"});
   imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data_raw", 50);
   if (config_.use_mag)
   {

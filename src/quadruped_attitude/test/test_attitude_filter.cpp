@@ -508,9 +508,3 @@ TEST(AttitudeFilter, SetParamsKeepsStateAndValidates)
   EXPECT_THROW(f.setParams(p), std::invalid_argument);
   EXPECT_FALSE(f.params().use_mag);
 }
-
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}

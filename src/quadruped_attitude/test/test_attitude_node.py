@@ -132,7 +132,9 @@ class AttitudeNodeTest(unittest.TestCase):
             lambda: any(v.key.startswith('resets') and v.value == '1' for s in self.diag[-3:] for v in s.values),
             5.0), 'diagnostics do not count the reset')
 
-        # 6. dynamic_reconfigure: seeded with the loaded value, live update accepted.
+        # 6. dynamic_reconfigure: seeded with the loaded value, and a live update takes effect. Level
+        #    specific force of 1.05 g (| |a| - g | = 0.49 m/s^2): used by the gravity update with the
+        #    default accel_reject_threshold (3 m/s^2), rejected once the threshold is 0.1 m/s^2.
         client = Client('/attitude_node', timeout=10.0)
         self.assertAlmostEqual(client.get_configuration(timeout=10.0)['accel_noise_sigma'], 0.4)
         r = client.update_configuration({'accel_noise_sigma': 1.0})
@@ -141,6 +143,39 @@ class AttitudeNodeTest(unittest.TestCase):
         rospy.sleep(0.3)
         with self.lock:
             self.assertAlmostEqual(rpy(self.out[-1].orientation)[0], roll, delta=0.01)  # state kept
+        heavy = (0.0, 0.0, 1.05 * G)
+        self.assertTrue(self.feed_until_diag(heavy, 'accelerometer update used', 'True'),
+                        'the gravity update should use 1.05 g with the default threshold')
+        r = client.update_configuration({'accel_reject_threshold': 0.1})
+        self.assertAlmostEqual(r['accel_reject_threshold'], 0.1)
+        self.assertTrue(self.feed_until_diag(heavy, 'accelerometer update used', 'False'),
+                        'accel_reject_threshold 0.1 had no effect: 1.05 g still used')
+        client.update_configuration({'accel_reject_threshold': 3.0})
+        self.assertTrue(self.feed_until_diag(heavy, 'accelerometer update used', 'True'))
+
+        # 7. The data stop: after stale_timeout the diagnostics say the data are stale (ERROR), and
+        #    recover when data come back.
+        self.assertTrue(self.wait_for(lambda: any(s.message == 'IMU data stale' for s in self.diag[-2:]), 10.0),
+                        'no "IMU data stale" diagnostics after the data stopped')
+        with self.lock:
+            stale = [s for s in self.diag if s.message == 'IMU data stale'][-1]
+        self.assertEqual(stale.level, DiagnosticStatus.ERROR)
+        self.assertTrue(self.feed_until_diag(level, None, None), 'diagnostics did not recover from stale data')
+
+    def feed_until_diag(self, accel, key, value, timeout=10.0):
+        """Feed `accel` until an attitude status has values[key] == value (key None: any non-stale status)."""
+        with self.lock:
+            since = len(self.diag)
+        end = rospy.get_time() + timeout
+        while rospy.get_time() < end and not rospy.is_shutdown():
+            self.feed(0.2, accel)
+            with self.lock:
+                for s in self.diag[since:]:
+                    if key is None and s.message != 'IMU data stale':
+                        return True
+                    if key is not None and any(v.key == key and v.value == value for v in s.values):
+                        return True
+        return False
 
 
 if __name__ == '__main__':

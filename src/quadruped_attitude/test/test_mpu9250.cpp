@@ -7,6 +7,7 @@
 #include "quadruped_attitude/calibration.h"
 #include "quadruped_attitude/linux_i2c.h"
 #include "quadruped_attitude/mpu9250.h"
+#include "quadruped_attitude/simulated_mpu9250.h"
 
 using namespace quadruped_attitude;
 
@@ -304,10 +305,4 @@ TEST(Calibration, AppliesAndValidates)
   bad = c;
   bad.gyro_bias.z() = std::nan("");
   EXPECT_THROW(validate(bad), std::invalid_argument);
-}
-
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
 }

@@ -58,8 +58,18 @@ class SimDeviceTest(unittest.TestCase):
         m = msgs[-1]
         self.assertEqual(m.header.frame_id, 'imu_link')
         self.assertEqual(m.orientation_covariance[0], -1.0)
-        self.assertGreater(m.angular_velocity_covariance[0], 0.0)
-        self.assertGreater(m.linear_acceleration_covariance[8], 0.0)
+        # Covariances from the noise densities: white noise of density n through the DLPF of bandwidth
+        # B has variance n^2 (pi/2) B, on the diagonal; zero off it.
+        p = rospy.get_param('/mpu9250_node')
+        bandwidth = math.pi / 2.0 * p['dlpf_hz']
+        gyro_var = p['gyro_noise_density'] ** 2 * bandwidth
+        accel_var = p['accel_noise_density'] ** 2 * bandwidth
+        for i in range(9):
+            diagonal = i in (0, 4, 8)
+            self.assertAlmostEqual(m.angular_velocity_covariance[i], gyro_var if diagonal else 0.0,
+                                   delta=1e-6 * gyro_var)
+            self.assertAlmostEqual(m.linear_acceleration_covariance[i], accel_var if diagonal else 0.0,
+                                   delta=1e-6 * accel_var)
         # Quantisation at +-4 g: 1.2e-3 m/s^2; at +-500 deg/s: 2.7e-4 rad/s.
         self.assertAlmostEqual(m.linear_acceleration.x, 0.0, delta=2e-3)
         self.assertAlmostEqual(m.linear_acceleration.y, 1.94828, delta=2e-3)
@@ -78,7 +88,10 @@ class SimDeviceTest(unittest.TestCase):
         self.assertAlmostEqual(b.magnetic_field.x, 0.0, delta=0.3e-6)
         self.assertAlmostEqual(b.magnetic_field.y, 30e-6, delta=0.3e-6)
         self.assertAlmostEqual(b.magnetic_field.z, -36e-6, delta=0.3e-6)
-        self.assertGreater(b.magnetic_field_covariance[0], 0.0)
+        mag_var = p['mag_noise'] ** 2
+        for i in range(9):
+            self.assertAlmostEqual(b.magnetic_field_covariance[i], mag_var if i in (0, 4, 8) else 0.0,
+                                   delta=1e-6 * mag_var)
 
         # Mounting rotated +90 deg about z: chip x -> imu_link y.
         mm = mounted.wait(50, 10.0)

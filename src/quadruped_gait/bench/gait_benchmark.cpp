@@ -46,8 +46,7 @@ int main(int argc, char** argv)
     }
     const quadruped_ik::LegKinematics kin(urdf);
     std::map<std::string, quadruped_gait::GaitPattern> presets;
-    const quadruped_gait::GaitParams params =
-        quadruped_gait::loadParams(pnh, kin, quadruped_gait::footRadiusFromUrdf(urdf), presets);
+    const quadruped_gait::GaitParams params = quadruped_gait::loadParams(pnh, kin, presets);
     double dt = 0.0;
     if (!pnh.getParam("control_period", dt) || !(dt > 0.0))
     {

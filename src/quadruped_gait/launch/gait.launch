@@ -3,7 +3,7 @@
        Needs robot_description. nodelet:=true loads it into the nodelet manager `manager` instead. -->
   <arg name="nodelet" default="false" doc="load as a nodelet into the manager named by the manager arg"/>
   <arg name="manager" default="quadruped_manager" doc="nodelet manager name"/>
-  <arg name="gait" default="trot" doc="gait preset of gait.yaml: trot, walk, pace"/>
+  <arg name="gait" default="" doc="gait preset of gait.yaml (trot, walk, pace, ...); empty: the YAML's gait"/>
   <!-- config: the gait parameter file, normally quadruped_bringup/config/gait.yaml (sim.launch passes it;
        quadruped_bringup depends on this package, not the other way round). -->
   <arg name="config" doc="gait parameter YAML"/>
@@ -12,14 +12,14 @@
   <node name="gait_node" pkg="quadruped_gait" type="gait_node" output="screen" unless="$(arg nodelet)">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" ns="nominal_stance" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
-    <param name="gait" value="$(arg gait)"/>
+    <param name="gait" value="$(arg gait)" if="$(eval gait != '')"/>
     <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
   </node>
   <node name="gait_node" pkg="nodelet" type="nodelet" args="load quadruped_gait/GaitNodelet $(arg manager)"
         output="screen" if="$(arg nodelet)">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" ns="nominal_stance" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
-    <param name="gait" value="$(arg gait)"/>
+    <param name="gait" value="$(arg gait)" if="$(eval gait != '')"/>
     <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
   </node>
 </launch>

@@ -1,5 +1,7 @@
 #include "quadruped_gait/command_filter.h"
 
+#include <quadruped_common/validate.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -11,11 +13,7 @@ namespace
 {
 void requireNonNegative(double x, const char* name)
 {
-  if (!std::isfinite(x) || x < 0.0)
-  {
-    throw std::invalid_argument(std::string("velocity limit ") + name + " must be finite and >= 0, got " +
-                                std::to_string(x));
-  }
+  quadruped_common::requireNonNegative(x, std::string("velocity limit ") + name);
 }
 
 double approach(double from, double to, double max_step)
@@ -37,10 +35,7 @@ void validateLimits(const VelocityLimits& l)
 CommandFilter::CommandFilter(const VelocityLimits& limits, double timeout) : limits_(limits), timeout_(timeout)
 {
   validateLimits(limits);
-  if (!std::isfinite(timeout) || timeout <= 0.0)
-  {
-    throw std::invalid_argument("command timeout must be finite and > 0 s");
-  }
+  quadruped_common::requirePositive(timeout, "command timeout [s]");
 }
 
 void CommandFilter::setLimits(const VelocityLimits& limits)

@@ -1,5 +1,8 @@
 #include "quadruped_gait/gait_controller.h"
 
+#include <quadruped_common/angles.h>
+#include <quadruped_common/validate.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,28 +12,18 @@ namespace quadruped_gait
 {
 namespace
 {
+// The common validators, with the parameter named as the gait's YAML key.
 void requireFinite(double x, const char* name)
 {
-  if (!std::isfinite(x))
-  {
-    throw std::invalid_argument(std::string("gait parameter ") + name + " is not finite");
-  }
+  quadruped_common::requireFinite(x, std::string("gait parameter ") + name);
 }
 void requirePositive(double x, const char* name)
 {
-  requireFinite(x, name);
-  if (x <= 0.0)
-  {
-    throw std::invalid_argument(std::string("gait parameter ") + name + " must be > 0, got " + std::to_string(x));
-  }
+  quadruped_common::requirePositive(x, std::string("gait parameter ") + name);
 }
 void requireNonNegative(double x, const char* name)
 {
-  requireFinite(x, name);
-  if (x < 0.0)
-  {
-    throw std::invalid_argument(std::string("gait parameter ") + name + " must be >= 0, got " + std::to_string(x));
-  }
+  quadruped_common::requireNonNegative(x, std::string("gait parameter ") + name);
 }
 double cosineBlend(double s)
 {
@@ -125,13 +118,13 @@ bool GaitController::setImuOrientation(double t, double qw, double qx, double qy
   qx /= n;
   qy /= n;
   qz /= n;
-  if (!heading_.setYaw(t, yawFromQuaternion(qw, qx, qy, qz)))
+  if (!heading_.setYaw(t, quadruped_common::yawFromQuaternion(qw, qx, qy, qz)))  // eq. (10)
   {
     return false;
   }
   // Roll and pitch (z-y-x convention), for the attitude damping.
-  roll_ = std::atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy));
-  pitch_ = std::asin(std::clamp(2.0 * (qw * qy - qz * qx), -1.0, 1.0));
+  roll_ = quadruped_common::rollFromQuaternion(qw, qx, qy, qz);
+  pitch_ = quadruped_common::pitchFromQuaternion(qw, qx, qy, qz);
   t_attitude_ = t;
   have_attitude_ = true;
   return true;
@@ -353,31 +346,42 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
   }
 }
 
-std::optional<FootTargets> GaitController::update(double t, const LegJoints* measured)
+double GaitController::advanceClock(double t)
 {
-  if (!std::isfinite(t))
-  {
-    throw std::invalid_argument("gait update: time is not finite");
-  }
-  if (mode_ == Mode::kWaiting)
-  {
-    if (measured == nullptr)
-    {
-      return std::nullopt;
-    }
-    t_prev_ = t;
-    startInterpolation(t, Mode::kStandingUp, measured);
-  }
-  double dt = t - t_prev_;
-  if (!(dt > 0.0))
-  {
-    dt = 0.0;
-  }
-  dt = std::min(dt, params_.max_dt);
+  // A repeated or backward stamp advances nothing; a long gap (pause) counts as max_dt.
+  const double dt = std::min(std::max(t - t_prev_, 0.0), params_.max_dt);
   t_prev_ = t;
   body_height_ +=
       std::clamp(body_height_target_ - body_height_, -params_.body_height_rate * dt, params_.body_height_rate * dt);
+  return dt;
+}
 
+void GaitController::interpolate(double t)
+{
+  const bool up = mode_ == Mode::kStandingUp;
+  const double s = (t - t_mode_) / (up ? params_.stand_up_duration : params_.sit_down_duration);
+  const double b = cosineBlend(s);
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    const Eigen::Vector3d goal = up ? nominalFoot(i) : sitFoot(i);
+    legs_[i].p = interp_from_[i] + (goal - interp_from_[i]) * b;
+    legs_[i].in_stance = true;
+  }
+  if (s >= 1.0)
+    mode_ = up ? Mode::kStanding : Mode::kSat;
+}
+
+void GaitController::holdFeet(bool sat)
+{
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    legs_[i].p = sat ? sitFoot(i) : nominalFoot(i);
+    legs_[i].in_stance = true;
+  }
+}
+
+void GaitController::stepMode(double t, double dt, const LegJoints* measured)
+{
   if (stand_requested_ && (mode_ == Mode::kSat || mode_ == Mode::kSitting))
   {
     stand_requested_ = false;
@@ -394,28 +398,10 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
       break;
     case Mode::kStandingUp:
     case Mode::kSitting:
-    {
-      const bool up = mode_ == Mode::kStandingUp;
-      const double s = (t - t_mode_) / (up ? params_.stand_up_duration : params_.sit_down_duration);
-      const double b = cosineBlend(s);
-      for (std::size_t i = 0; i < kLegs; ++i)
-      {
-        const Eigen::Vector3d goal = up ? nominalFoot(i) : sitFoot(i);
-        legs_[i].p = interp_from_[i] + (goal - interp_from_[i]) * b;
-        legs_[i].in_stance = true;
-      }
-      if (s >= 1.0)
-      {
-        mode_ = up ? Mode::kStanding : Mode::kSat;
-      }
+      interpolate(t);
       break;
-    }
     case Mode::kStanding:
-      for (std::size_t i = 0; i < kLegs; ++i)
-      {
-        legs_[i].p = nominalFoot(i);
-        legs_[i].in_stance = true;
-      }
+      holdFeet(false);
       if (sit_requested_)
       {
         sit_requested_ = false;
@@ -431,72 +417,91 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
       break;
     case Mode::kWalking:
     case Mode::kStopping:
-    {
       if (wants_motion && mode_ == Mode::kStopping)
-      {
         heading_.reset();  // theta_ref did not follow while stopping
-      }
       mode_ = wants_motion ? Mode::kWalking : Mode::kStopping;
       walkStep(t, dt, measured, mode_ == Mode::kStopping);
       if (mode_ == Mode::kStopping && filter_.output().isZero() && atNominal())
       {
         mode_ = Mode::kStanding;
         phase_.stop();
-        omega_d_ = 0.0;
       }
       break;
-    }
     case Mode::kSat:
-      for (std::size_t i = 0; i < kLegs; ++i)
-      {
-        legs_[i].p = sitFoot(i);
-        legs_[i].in_stance = true;
-      }
+      holdFeet(true);
       break;
   }
+}
 
-  const bool moving = mode_ == Mode::kWalking || mode_ == Mode::kStopping;
-  if (!moving)
-  {
-    omega_d_ = 0.0;
-  }
+void GaitController::updateOdometry(double t, double dt, bool moving)
+{
+  // Commanded-velocity dead reckoning with the IMU yaw when fresh (docs/architecture.md, "Frames").
   odom_.update(dt, moving ? filter_.output().v : Eigen::Vector2d::Zero(), omega_d_, heading_.yaw(t));
+}
 
-  // Attitude damping (only with a fresh IMU, while on the legs).
-  const bool attitude_fresh = have_attitude_ && heading_.imuFresh(t);
-  if (attitude_fresh && !have_attitude_ref_)
+bool GaitController::updateAttitudeReference(double t, double dt)
+{
+  // Only with a fresh IMU: the reference follows the measured attitude with attitude_reference_time,
+  // so a steady slope is kept and only the deviation (sway) is damped.
+  const bool fresh = have_attitude_ && heading_.imuFresh(t);
+  if (!fresh)
+    return false;
+  if (!have_attitude_ref_)
   {
     roll_ref_ = roll_;
     pitch_ref_ = pitch_;
     have_attitude_ref_ = true;
   }
-  const bool damp = attitude_fresh && params_.attitude_gain > 0.0 &&
-                    (mode_ == Mode::kWalking || mode_ == Mode::kStopping || mode_ == Mode::kStanding);
-  if (attitude_fresh)
+  const double a = std::min(1.0, dt / params_.attitude_reference_time);
+  roll_ref_ += a * (roll_ - roll_ref_);
+  pitch_ref_ += a * (pitch_ - pitch_ref_);
+  return params_.attitude_gain > 0.0 &&
+         (mode_ == Mode::kWalking || mode_ == Mode::kStopping || mode_ == Mode::kStanding);
+}
+
+double GaitController::attitudeDampingOffset(const Eigen::Vector3d& p) const
+{
+  // dz_i = gain (y_i e_roll - x_i e_pitch): lower the feet on the side the body tilts down to.
+  return std::clamp(
+      params_.attitude_gain * (p.y() * quadruped_common::wrapAngle(roll_ - roll_ref_) - p.x() * (pitch_ - pitch_ref_)),
+      -params_.attitude_max_offset, params_.attitude_max_offset);
+}
+
+Eigen::Vector3d GaitController::servoLagOffset(std::size_t leg, double dt) const
+{
+  // tau dp/dt: the inverse of a first-order servo lag tau, so the real foot follows the plan.
+  return params_.servo_lag_compensation * (legs_[leg].p - planned_prev_[leg]) / dt;
+}
+
+std::optional<FootTargets> GaitController::update(double t, const LegJoints* measured)
+{
+  if (!std::isfinite(t))
+    throw std::invalid_argument("gait update: time is not finite");
+  if (mode_ == Mode::kWaiting)
   {
-    const double a = std::min(1.0, dt / params_.attitude_reference_time);
-    roll_ref_ += a * (roll_ - roll_ref_);
-    pitch_ref_ += a * (pitch_ - pitch_ref_);
+    if (measured == nullptr)
+      return std::nullopt;  // nothing to stand up from yet
+    t_prev_ = t;
+    startInterpolation(t, Mode::kStandingUp, measured);
   }
-  FootTargets out;
+  const double dt = advanceClock(t);
+  stepMode(t, dt, measured);
+  const bool moving = mode_ == Mode::kWalking || mode_ == Mode::kStopping;
+  if (!moving)
+    omega_d_ = 0.0;
+  updateOdometry(t, dt, moving);
+  const bool damp = updateAttitudeReference(t, dt);
   const bool compensate = moving && params_.servo_lag_compensation > 0.0 && have_planned_prev_ && dt > 0.0;
+
+  FootTargets out;
   for (std::size_t i = 0; i < kLegs; ++i)
   {
     out.position[i] = legs_[i].p;
     if (compensate)
-    {
-      out.position[i] += params_.servo_lag_compensation * (legs_[i].p - planned_prev_[i]) / dt;
-    }
+      out.position[i] += servoLagOffset(i, dt);
+    attitude_dz_[i] = damp ? attitudeDampingOffset(legs_[i].p) : 0.0;
+    out.position[i].z() += attitude_dz_[i];
     planned_prev_[i] = legs_[i].p;
-    attitude_dz_[i] = 0.0;
-    if (damp)
-    {
-      const Eigen::Vector3d& p = legs_[i].p;
-      attitude_dz_[i] =
-          std::clamp(params_.attitude_gain * (p.y() * wrapAngle(roll_ - roll_ref_) - p.x() * (pitch_ - pitch_ref_)),
-                     -params_.attitude_max_offset, params_.attitude_max_offset);
-      out.position[i].z() += attitude_dz_[i];
-    }
     out.in_stance[i] = legs_[i].in_stance;
     out.phase[i] = phase_.legPhase(i);
   }

@@ -1,6 +1,7 @@
 #include "quadruped_gait/gait_ros.h"
 
-#include <urdf/model.h>
+#include <quadruped_common/ros_params.h>
+#include <quadruped_common/validate.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -9,16 +10,12 @@ namespace quadruped_gait
 {
 namespace
 {
+const char* const kYamlHint = "load quadruped_bringup/config/gait.yaml into the node's namespace";
+
 template <typename T>
 T required(const ros::NodeHandle& pnh, const std::string& name)
 {
-  T value;
-  if (!pnh.getParam(name, value))
-  {
-    throw std::runtime_error("parameter " + pnh.resolveName(name) +
-                             " is missing (load quadruped_bringup/config/gait.yaml into the node's namespace)");
-  }
-  return value;
+  return quadruped_common::required<T>(pnh, name, kYamlHint);
 }
 
 double xmlDouble(XmlRpc::XmlRpcValue& v, const std::string& what)
@@ -33,39 +30,9 @@ double xmlDouble(XmlRpc::XmlRpcValue& v, const std::string& what)
   }
   throw std::runtime_error(what + " must be a number");
 }
-
-// Radius of the foot collision sphere of leg `leg` in the URDF [m].
-double footRadius(const urdf::Model& model, const std::string& link_name)
-{
-  const urdf::LinkConstSharedPtr link = model.getLink(link_name);
-  if (!link || !link->collision || !link->collision->geometry ||
-      link->collision->geometry->type != urdf::Geometry::SPHERE)
-  {
-    throw std::runtime_error("robot_description: link " + link_name + " needs a sphere collision (the foot)");
-  }
-  return std::static_pointer_cast<const urdf::Sphere>(link->collision->geometry)->radius;
-}
 }  // namespace
 
-double footRadiusFromUrdf(const std::string& urdf_xml)
-{
-  urdf::Model model;
-  if (!model.initString(urdf_xml))
-  {
-    throw std::runtime_error("robot_description does not parse as URDF");
-  }
-  const double radius = footRadius(model, std::string(quadruped_ik::kLegNames[0]) + "_foot");
-  for (std::size_t i = 1; i < kLegs; ++i)
-  {
-    if (std::abs(footRadius(model, std::string(quadruped_ik::kLegNames[i]) + "_foot") - radius) > 1e-9)
-    {
-      throw std::runtime_error("robot_description: the four foot spheres must have the same radius");
-    }
-  }
-  return radius;
-}
-
-GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinematics& kinematics, double foot_radius,
+GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinematics& kinematics,
                       std::map<std::string, GaitPattern>& presets)
 {
   GaitParams p;
@@ -115,7 +82,14 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.period = required<double>(pnh, "period");
   p.step_height = required<double>(pnh, "step_height");
   p.body_height = required<double>(pnh, "body_height");
-  p.foot_radius = foot_radius;
+  try
+  {
+    p.foot_radius = kinematics.footRadius();  // from the URDF's foot spheres
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::runtime_error(std::string("robot_description: ") + e.what());
+  }
   p.heading_gain = required<double>(pnh, "heading_gain");
   p.heading_correction = required<bool>(pnh, "heading_correction");
   p.imu_timeout = required<double>(pnh, "imu_timeout");
@@ -140,14 +114,16 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.attitude_max_offset = required<double>(pnh, "attitude/max_offset");
 
   // Nominal stance x, y: FK of the nominal joint angles (quadruped_description/config/nominal_stance.yaml).
-  for (std::size_t i = 0; i < kLegs; ++i)
+  const auto stance = required<std::map<std::string, double>>(pnh, "nominal_stance");
+  try
   {
-    Eigen::Vector3d q;
-    for (std::size_t j = 0; j < quadruped_ik::kJointsPerLeg; ++j)
-    {
-      q[static_cast<int>(j)] = required<double>(pnh, "nominal_stance/" + kinematics.jointNames(i)[j]);
-    }
-    p.nominal_xy[i] = kinematics.forward(i, q).head<2>();
+    const auto feet = kinematics.footPositions(stance);
+    for (std::size_t i = 0; i < kLegs; ++i)
+      p.nominal_xy[i] = feet[i].head<2>();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::runtime_error("parameter " + pnh.resolveName("nominal_stance") + ": " + e.what());
   }
   try
   {
@@ -167,29 +143,33 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   {
     throw std::runtime_error("parameter " + nh_.resolveName("robot_description") + " (URDF) is missing");
   }
-  const double radius = footRadiusFromUrdf(urdf_xml);
   kinematics_ = std::make_unique<quadruped_ik::LegKinematics>(urdf_xml);
-  const GaitParams params = loadParams(pnh_, *kinematics_, radius, presets_);
+  const GaitParams params = loadParams(pnh_, *kinematics_, presets_);
+  std::vector<std::string> joints;
   for (std::size_t i = 0; i < kLegs; ++i)
-  {
-    joint_names_[i] = kinematics_->jointNames(i);
-  }
+    for (const std::string& name : kinematics_->jointNames(i))
+      joints.push_back(name);
+  joint_index_ = quadruped_common::JointIndex(joints);
   const quadruped_ik::LegKinematics* kin = kinematics_.get();
   gait_ = std::make_unique<GaitController>(params, [kin](std::size_t leg, const Eigen::Vector3d& q) {
     return kin->forward(leg, q);
   });
 
-  pnh_.param<std::string>("odom_frame", odom_frame_, "odom");
-  pnh_.param<std::string>("base_frame", base_frame_, "base_link");
-  pnh_.param("publish_tf", publish_tf_, true);
-  double marker_rate = 10.0;
-  pnh_.param("marker_rate", marker_rate, 10.0);  // [Hz] rviz markers are throttled to this
-  marker_period_ = marker_rate > 0.0 ? 1.0 / marker_rate : 0.0;
+  odom_frame_ = required<std::string>(pnh_, "odom_frame");
+  base_frame_ = required<std::string>(pnh_, "base_frame");
+  publish_tf_ = required<bool>(pnh_, "publish_tf");
+  const double marker_rate = required<double>(pnh_, "marker_rate");        // [Hz] rviz markers are throttled to this
   const double control_period = required<double>(pnh_, "control_period");  // Table 1 Delta t
-  if (!(control_period > 0.0))
+  try
   {
-    throw std::runtime_error("parameter ~control_period must be > 0");
+    quadruped_common::requireNonNegative(marker_rate, pnh_.resolveName("marker_rate") + " [Hz]");
+    quadruped_common::requirePositive(control_period, pnh_.resolveName("control_period") + " [s]");
   }
+  catch (const std::invalid_argument& e)
+  {
+    throw std::runtime_error(e.what());
+  }
+  marker_period_ = marker_rate > 0.0 ? 1.0 / marker_rate : 0.0;
   expected_rate_ = 1.0 / control_period;
   min_rate_ = 0.8 * expected_rate_;
   max_rate_ = 1.2 * expected_rate_;
@@ -250,36 +230,12 @@ void GaitRos::reconfigure(GaitConfig& c, uint32_t /*level*/)
 
 bool GaitRos::extractJoints(const sensor_msgs::JointState& msg, LegJoints& joints)
 {
-  if (msg.name != last_names_)
-  {
-    last_names_ = msg.name;
-    for (std::size_t i = 0; i < kLegs; ++i)
-    {
-      for (std::size_t j = 0; j < quadruped_ik::kJointsPerLeg; ++j)
-      {
-        joint_index_[i][j] = -1;
-        for (std::size_t k = 0; k < msg.name.size(); ++k)
-        {
-          if (msg.name[k] == joint_names_[i][j])
-          {
-            joint_index_[i][j] = static_cast<int>(k);
-          }
-        }
-      }
-    }
-  }
+  // The index is rebuilt only when the name list changes; a short position[] is incomplete too.
+  if (!joint_index_.update(msg.name) || !joint_index_.gather(msg.position, joint_buffer_))
+    return false;
   for (std::size_t i = 0; i < kLegs; ++i)
-  {
     for (std::size_t j = 0; j < quadruped_ik::kJointsPerLeg; ++j)
-    {
-      const int k = joint_index_[i][j];
-      if (k < 0 || static_cast<std::size_t>(k) >= msg.position.size())
-      {
-        return false;
-      }
-      joints[i][static_cast<int>(j)] = msg.position[static_cast<std::size_t>(k)];
-    }
-  }
+      joints[i][static_cast<int>(j)] = joint_buffer_[i * quadruped_ik::kJointsPerLeg + j];
   return true;
 }
 

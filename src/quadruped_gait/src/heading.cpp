@@ -1,5 +1,8 @@
 #include "quadruped_gait/heading.h"
 
+#include <quadruped_common/angles.h>
+#include <quadruped_common/validate.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -8,33 +11,18 @@
 
 namespace quadruped_gait
 {
-double yawFromQuaternion(double w, double x, double y, double z)
-{
-  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-}
-
-double wrapAngle(double a)
-{
-  a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
-  return a <= -M_PI ? a + 2.0 * M_PI : a;
-}
+using quadruped_common::wrapAngle;
 
 HeadingController::HeadingController(double gain, double imu_timeout, bool enabled)
   : gain_(gain), imu_timeout_(imu_timeout), enabled_(enabled)
 {
   setGain(gain);
-  if (!std::isfinite(imu_timeout) || imu_timeout <= 0.0)
-  {
-    throw std::invalid_argument("IMU timeout must be finite and > 0 s");
-  }
+  quadruped_common::requirePositive(imu_timeout, "IMU timeout [s]");
 }
 
 void HeadingController::setGain(double gain)
 {
-  if (!std::isfinite(gain) || gain < 0.0)
-  {
-    throw std::invalid_argument("heading gain must be finite and >= 0, got " + std::to_string(gain));
-  }
+  quadruped_common::requireNonNegative(gain, "heading gain");
   gain_ = gain;
 }
 

@@ -1,5 +1,7 @@
 #include "quadruped_gait/phase_generator.h"
 
+#include <quadruped_common/validate.h>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -7,10 +9,7 @@ namespace quadruped_gait
 {
 void validatePeriod(double period)
 {
-  if (!std::isfinite(period) || period <= 0.0)
-  {
-    throw std::invalid_argument("gait period must be finite and > 0 s, got " + std::to_string(period));
-  }
+  quadruped_common::requirePositive(period, "gait period [s]");
 }
 
 void validatePattern(const GaitPattern& pattern)

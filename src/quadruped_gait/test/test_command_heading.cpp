@@ -81,32 +81,7 @@ TEST(CommandFilter, RejectsNonFiniteAndHoldsLastValid)
   EXPECT_TRUE(f.timedOut(0.55));
 }
 
-TEST(Heading, YawFromQuaternion)
-{
-  for (double yaw : {0.0, 0.3, 1.5, 2.9, -2.9, -0.7})
-  {
-    EXPECT_NEAR(yawFromQuaternion(std::cos(yaw / 2), 0, 0, std::sin(yaw / 2)), yaw, 1e-12);
-  }
-  // Yaw of a rotation that also rolls and pitches (z-y-x convention): roll 0.2, pitch -0.1, yaw 1.0.
-  const double r = 0.2, p = -0.1, y = 1.0;
-  const double qw =
-      std::cos(r / 2) * std::cos(p / 2) * std::cos(y / 2) + std::sin(r / 2) * std::sin(p / 2) * std::sin(y / 2);
-  const double qx =
-      std::sin(r / 2) * std::cos(p / 2) * std::cos(y / 2) - std::cos(r / 2) * std::sin(p / 2) * std::sin(y / 2);
-  const double qy =
-      std::cos(r / 2) * std::sin(p / 2) * std::cos(y / 2) + std::sin(r / 2) * std::cos(p / 2) * std::sin(y / 2);
-  const double qz =
-      std::cos(r / 2) * std::cos(p / 2) * std::sin(y / 2) - std::sin(r / 2) * std::sin(p / 2) * std::cos(y / 2);
-  EXPECT_NEAR(yawFromQuaternion(qw, qx, qy, qz), y, 1e-12);
-}
-
-TEST(Heading, WrapAngle)
-{
-  EXPECT_NEAR(wrapAngle(3 * M_PI / 2), -M_PI / 2, 1e-12);
-  EXPECT_NEAR(wrapAngle(-M_PI), M_PI, 1e-12);  // (-pi, pi]
-  EXPECT_NEAR(wrapAngle(M_PI), M_PI, 1e-12);
-  EXPECT_NEAR(wrapAngle(6.2 - 2 * M_PI), 6.2 - 2 * M_PI, 1e-12);
-}
+// yawFromQuaternion (eq. 10) and wrapAngle are tested with quadruped_common (test/test_angles.cpp).
 
 TEST(Heading, FeedForwardAndCorrection)
 {

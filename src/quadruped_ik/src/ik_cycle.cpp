@@ -1,5 +1,7 @@
 #include "quadruped_ik/ik_cycle.h"
 
+#include <quadruped_common/validate.h>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -10,8 +12,7 @@ namespace quadruped_ik
 IkCycle::IkCycle(LegKinematics kinematics, const IkCycleOptions& options)
   : kin_(std::move(kinematics)), options_(options)
 {
-  if (!(options_.reseed_after >= 0.0))
-    throw std::invalid_argument("IkCycle: reseed_after must be >= 0 s");
+  quadruped_common::requireNonNegative(options_.reseed_after, "IkCycle: reseed_after [s]");
   for (std::size_t leg = 0; leg < kLegCount; ++leg)
   {
     for (const auto& n : kin_.jointNames(leg))
@@ -21,43 +22,27 @@ IkCycle::IkCycle(LegKinematics kinematics, const IkCycleOptions& options)
     seed_[leg] = kin_.midRange(leg);
     measured_[leg] = seed_[leg];
   }
+  measured_index_ = quadruped_common::JointIndex(joint_names_);
 }
 
 bool IkCycle::setMeasured(const std::vector<std::string>& names, const std::vector<double>& positions)
 {
-  if (names.size() != positions.size())
+  // A missing leg joint, a short array or a non-finite angle: keep the previous measurement.
+  if (names.size() != positions.size() || !measured_index_.update(names) ||
+      !measured_index_.gather(positions, measured_buffer_))
   {
     ++counters_.bad_joint_states;
     return false;
   }
-  // /joint_states arrives at 300 Hz with the same name list every time: rebuild the joint -> index
-  // table only when the list changes. The last duplicate of a name wins.
-  if (names != measured_names_)
-  {
-    measured_names_ = names;
-    for (auto& leg : measured_index_)
-      leg.fill(-1);
-    for (std::size_t i = 0; i < names.size(); ++i)
-      for (std::size_t leg = 0; leg < kLegCount; ++leg)
-        for (std::size_t j = 0; j < kJointsPerLeg; ++j)
-          if (names[i] == kin_.jointNames(leg)[j])
-            measured_index_[leg][j] = static_cast<int>(i);
-  }
-  std::array<Eigen::Vector3d, kLegCount> m;
-  for (std::size_t leg = 0; leg < kLegCount; ++leg)
-  {
-    for (std::size_t j = 0; j < kJointsPerLeg; ++j)
+  for (double v : measured_buffer_)
+    if (!std::isfinite(v))
     {
-      const int index = measured_index_[leg][j];
-      if (index < 0 || !std::isfinite(positions[index]))
-      {
-        ++counters_.bad_joint_states;
-        return false;
-      }
-      m[leg](j) = positions[index];
+      ++counters_.bad_joint_states;
+      return false;
     }
-  }
-  measured_ = m;
+  for (std::size_t leg = 0; leg < kLegCount; ++leg)
+    for (std::size_t j = 0; j < kJointsPerLeg; ++j)
+      measured_[leg](static_cast<Eigen::Index>(j)) = measured_buffer_[leg * kJointsPerLeg + j];
   have_measured_ = true;
   return true;
 }
@@ -116,25 +101,25 @@ IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::v
     if (!out.legs[leg].reached)
       ++unreachable;
   }
+  // Published either way: every leg's q is within the joint limits and, for a leg that fell short,
+  // the nearest reachable point found (LegKinematics::inverse).
   if (unreachable > 0)
   {
-    // The message is built only when a cycle fails: this runs at 300 Hz.
+    // The message is built only when a leg falls short: this runs at 300 Hz.
     std::ostringstream failures;
     for (std::size_t leg = 0, listed = 0; leg < kLegCount; ++leg)
       if (!out.legs[leg].reached)
         failures << (listed++ > 0 ? ", " : "") << kLegNames[leg] << " (" << out.legs[leg].error * 1e3 << " mm short)";
-    ++counters_.failed;
     ++counters_.unreachable;
     counters_.unreachable_legs += unreachable;
-    out.ok = false;
-    out.error = "unreachable: " + failures.str();
-    return out;
+    out.error = "unreachable, nearest reachable published: " + failures.str();
   }
   seed_ = out.q;
   have_solution_ = true;
   t_solution_ = t;
   ++counters_.published;
   out.ok = true;
+  out.reached = unreachable == 0;
   return out;
 }
 }  // namespace quadruped_ik

@@ -1,149 +1,18 @@
-#include "ik_node.h"
+// ik_node: the IkRos class as a stand-alone process (the same class is the IkNodelet).
+#include "quadruped_ik/ik_ros.h"
 
-#include <chrono>
-#include <cmath>
-#include <limits>
-#include <stdexcept>
-#include <vector>
-
-namespace quadruped_ik
+int main(int argc, char** argv)
 {
-namespace
-{
-template <typename T>
-T param(const ros::NodeHandle& pnh, const std::string& key, const T& fallback)
-{
-  T value;
-  pnh.param<T>(key, value, fallback);
-  return value;
-}
-
-void require(bool ok, const std::string& what)
-{
-  if (!ok)
-    throw std::invalid_argument("ik_node: invalid parameter: " + what);
-}
-}  // namespace
-
-IkNode::IkNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name)
-  : nh_(nh), pnh_(pnh), updater_(nh, pnh, name)
-{
-  // Parameters are read once; defaults are documented in README.md and quadruped_bringup/config/ik.yaml.
-  IkOptions ik;
-  ik.base_link = param<std::string>(pnh_, "base_link", ik.base_link);
-  ik.foot_suffix = param<std::string>(pnh_, "foot_suffix", ik.foot_suffix);
-  ik.max_iterations = param<int>(pnh_, "max_iterations", ik.max_iterations);
-  ik.tolerance = param<double>(pnh_, "tolerance", ik.tolerance);
-  ik.reach_tolerance = param<double>(pnh_, "reach_tolerance", ik.reach_tolerance);
-  IkCycleOptions co;
-  co.reseed_after = param<double>(pnh_, "reseed_after", co.reseed_after);
-  min_rate_ = param<double>(pnh_, "min_rate", 0.0);
-  max_rate_ = param<double>(pnh_, "max_rate", 0.0);
-  require(ik.max_iterations >= 1, "max_iterations must be >= 1");
-  require(std::isfinite(ik.tolerance) && ik.tolerance > 0.0, "tolerance must be > 0 m");
-  require(std::isfinite(ik.reach_tolerance) && ik.reach_tolerance >= ik.tolerance,
-          "reach_tolerance must be finite and >= tolerance");
-  require(std::isfinite(co.reseed_after) && co.reseed_after >= 0.0, "reseed_after must be >= 0 s");
-  require(std::isfinite(min_rate_) && min_rate_ >= 0.0, "min_rate must be >= 0 Hz");
-  require(std::isfinite(max_rate_) && max_rate_ >= 0.0, "max_rate must be >= 0 Hz (0: no upper bound)");
-  if (max_rate_ == 0.0)
-    max_rate_ = std::numeric_limits<double>::infinity();
-  require(max_rate_ >= min_rate_, "max_rate must be >= min_rate");
-
-  std::string urdf;
-  if (!nh_.getParam("robot_description", urdf) || urdf.empty())
-    throw std::runtime_error("ik_node: parameter " + nh_.resolveName("robot_description") + " (the URDF) is not set");
-  cycle_ = std::make_unique<IkCycle>(LegKinematics(urdf, ik), co);
-
-  command_.name = cycle_->jointNames();
-  command_.position.assign(command_.name.size(), 0.0);
-
-  updater_.setHardwareID("none");
-  updater_.add("IK solver", this, &IkNode::diagnose);
-  rate_status_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
-      diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.0, 5), "Foot target rate");
-  updater_.add(*rate_status_);
-  diag_timer_ = nh_.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) {
-    updater_.update();
-  });
-
-  commands_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_commands", 10);
-  // TCP_NODELAY: one small message per 3.3 ms cycle; Nagle would add latency.
-  joints_sub_ = nh_.subscribe("joint_states", 10, &IkNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
-  targets_sub_ =
-      nh_.subscribe("gait/foot_targets", 10, &IkNode::onFootTargets, this, ros::TransportHints().tcpNoDelay());
-  ROS_INFO("ik_node: legs from %s, answering %s with %s", nh_.resolveName("robot_description").c_str(),
-           targets_sub_.getTopic().c_str(), commands_pub_.getTopic().c_str());
-}
-
-void IkNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg)
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!cycle_->setMeasured(msg->name, msg->position))
-    ROS_WARN_THROTTLE(5.0, "ik_node: ignoring /joint_states without all 12 finite leg joint positions");
-}
-
-void IkNode::onFootTargets(const quadruped_msgs::FootTargets::ConstPtr& msg)
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  have_targets_ = true;
-  rate_status_->tick();
-  targets_.clear();  // a member: its capacity is kept from cycle to cycle
-  for (const auto& p : msg->position)
-    targets_.emplace_back(p.x, p.y, p.z);
-  const auto t0 = std::chrono::steady_clock::now();
-  const IkCycleResult r = cycle_->solve(msg->name, targets_, msg->header.stamp.toSec(), msg->header.frame_id);
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  solve_time_sum_ += dt;
-  solve_time_max_ = std::max(solve_time_max_, dt);
-  ++solves_since_report_;
-  last_ok_ = r.ok;
-  if (!r.ok)
+  ros::init(argc, argv, "ik_node");
+  try
   {
-    last_error_ = r.error;
-    ROS_WARN_THROTTLE(1.0, "ik_node: no /joint_commands for stamp %.6f: %s (%lu cycles failed so far)",
-                      msg->header.stamp.toSec(), last_error_.c_str(),
-                      static_cast<unsigned long>(cycle_->counters().failed));
-    return;
+    quadruped_ik::IkRos node(ros::NodeHandle(), ros::NodeHandle("~"), ros::this_node::getName());
+    ros::spin();
   }
-  command_.header.stamp = msg->header.stamp;
-  for (std::size_t leg = 0; leg < kLegCount; ++leg)
-    for (std::size_t j = 0; j < kJointsPerLeg; ++j)
-      command_.position[leg * kJointsPerLeg + j] = r.q[leg](static_cast<Eigen::Index>(j));
-  commands_pub_.publish(command_);
-}
-
-void IkNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  const IkCycleCounters& c = cycle_->counters();
-  const std::uint64_t new_failures = c.failed - failed_at_report_;
-  failed_at_report_ = c.failed;
-  if (!have_targets_)
-    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "waiting for foot targets");
-  else if (!last_ok_)
-    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "last cycle failed: " + last_error_);
-  else if (new_failures > 0)
-    stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%lu cycles failed since the last report",
-                  static_cast<unsigned long>(new_failures));
-  else
-    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "solving");
-  stat.add("cycles", c.cycles);
-  stat.add("published", c.published);
-  stat.add("failed cycles", c.failed);
-  stat.add("failed since last report", new_failures);
-  stat.add("bad foot targets", c.bad_input);
-  stat.add("unreachable cycles", c.unreachable);
-  stat.add("unreachable legs", c.unreachable_legs);
-  stat.add("ignored joint_states", c.bad_joint_states);
-  stat.add("seeded from joint_states", c.reseeds);
-  stat.add("last failure", last_error_);
-  if (solves_since_report_ > 0)
+  catch (const std::exception& e)
   {
-    stat.add("mean solve time [us]", 1e6 * solve_time_sum_ / static_cast<double>(solves_since_report_));
-    stat.add("max solve time [us]", 1e6 * solve_time_max_);
+    ROS_FATAL("%s", e.what());
+    return 1;
   }
-  solve_time_sum_ = solve_time_max_ = 0.0;
-  solves_since_report_ = 0;
+  return 0;
 }
-}  // namespace quadruped_ik

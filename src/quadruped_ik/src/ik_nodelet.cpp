@@ -1,5 +1,5 @@
-// quadruped_ik/IkNodelet: the IkNode class inside a nodelet manager (zero-copy with gait/sim).
-#include "ik_node.h"
+// quadruped_ik/IkNodelet: the IkRos class inside a nodelet manager (zero-copy with gait/sim).
+#include "quadruped_ik/ik_ros.h"
 
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -15,7 +15,7 @@ private:
   {
     try
     {
-      node_ = std::make_unique<IkNode>(getMTNodeHandle(), getMTPrivateNodeHandle(), getName());
+      node_ = std::make_unique<IkRos>(getMTNodeHandle(), getMTPrivateNodeHandle(), getName());
     }
     catch (const std::exception& e)
     {
@@ -23,7 +23,7 @@ private:
       throw;
     }
   }
-  std::unique_ptr<IkNode> node_;
+  std::unique_ptr<IkRos> node_;
 };
 }  // namespace quadruped_ik
 

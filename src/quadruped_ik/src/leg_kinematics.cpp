@@ -250,6 +250,7 @@ struct LegKinematics::Impl
 {
   IkOptions options;
   std::array<std::unique_ptr<Leg>, kLegCount> legs;  // pointers: the KDL solvers keep references
+  std::array<double, kLegCount> foot_radius{};       // [m] sphere collision of each foot link, 0: none
 
   Leg& leg(std::size_t i) const
   {
@@ -381,6 +382,10 @@ LegKinematics::LegKinematics(const std::string& urdf_xml, const IkOptions& optio
     }
     impl_->legs[i] = std::make_unique<Leg>(chain, lower, upper, options);
     impl_->legs[i]->joint_names = names;
+    const auto foot = model->getLink(tip);
+    if (foot && foot->collision && foot->collision->geometry &&
+        foot->collision->geometry->type == urdf::Geometry::SPHERE)
+      impl_->foot_radius[i] = std::static_pointer_cast<const urdf::Sphere>(foot->collision->geometry)->radius;
   }
 }
 
@@ -417,6 +422,40 @@ const KDL::Chain& LegKinematics::chain(std::size_t leg) const
 const IkOptions& LegKinematics::options() const
 {
   return impl_->options;
+}
+
+double LegKinematics::footRadius() const
+{
+  const double r = impl_->foot_radius[0];
+  for (std::size_t i = 0; i < kLegCount; ++i)
+  {
+    const std::string tip = std::string(kLegNames[i]) + impl_->options.foot_suffix;
+    if (!(impl_->foot_radius[i] > 0.0))
+      throw std::invalid_argument("quadruped_ik: link " + tip + " needs a sphere collision (the foot)");
+    if (std::abs(impl_->foot_radius[i] - r) > 1e-9)
+      throw std::invalid_argument("quadruped_ik: the four foot spheres must have the same radius (" + tip + ")");
+  }
+  return r;
+}
+
+std::array<Eigen::Vector3d, kLegCount> LegKinematics::footPositions(
+    const std::map<std::string, double>& joint_angles) const
+{
+  std::array<Eigen::Vector3d, kLegCount> feet;
+  for (std::size_t leg = 0; leg < kLegCount; ++leg)
+  {
+    Eigen::Vector3d q;
+    for (std::size_t j = 0; j < kJointsPerLeg; ++j)
+    {
+      const std::string& name = jointNames(leg)[j];
+      const auto it = joint_angles.find(name);
+      if (it == joint_angles.end() || !std::isfinite(it->second))
+        throw std::invalid_argument("quadruped_ik: joint angle of " + name + " is missing or not finite");
+      q(static_cast<Eigen::Index>(j)) = it->second;
+    }
+    feet[leg] = forward(leg, q);
+  }
+  return feet;
 }
 
 std::size_t LegKinematics::legIndex(const std::string& name)

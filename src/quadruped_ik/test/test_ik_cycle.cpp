@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
@@ -112,6 +113,7 @@ TEST_F(IkCycleTest, BadInputFailsTheCycleAndKeepsTheWarmStart)
   EXPECT_NE(odom.error.find("odom"), std::string::npos);
   EXPECT_TRUE(cycle_.solve(names, targets, 1.0015, "base_link").ok);
   EXPECT_EQ(cycle_.counters().failed, 8u);
+  EXPECT_EQ(cycle_.counters().bad_input, 8u);
   EXPECT_EQ(cycle_.counters().published, 2u);
 
   // The next good cycle is still a warm start from the published solution.
@@ -121,22 +123,58 @@ TEST_F(IkCycleTest, BadInputFailsTheCycleAndKeepsTheWarmStart)
     EXPECT_LE(leg.iterations, 1);
 }
 
-TEST_F(IkCycleTest, OneUnreachableLegFailsTheWholeCycle)
+TEST_F(IkCycleTest, OneUnreachableLegIsAnsweredWithItsNearestReachableSolution)
 {
   std::vector<std::string> names;
   std::vector<Eigen::Vector3d> targets;
   shuffled(names, targets);
-  targets[2] = Eigen::Vector3d(0.0, 0.0, -1.0);  // br, far below
+  const Eigen::Vector3d far_below(0.0, 0.0, -1.0);
+  targets[2] = far_below;  // br, far below its reach
   const IkCycleResult r = cycle_.solve(names, targets, 1.0);
-  EXPECT_FALSE(r.ok);
+  EXPECT_TRUE(r.ok) << r.error;  // published: the lockstep joint source is answered every cycle
+  EXPECT_FALSE(r.reached);
   EXPECT_NE(r.error.find("br"), std::string::npos) << r.error;
   EXPECT_EQ(cycle_.counters().unreachable, 1u);
   EXPECT_EQ(cycle_.counters().unreachable_legs, 1u);
-  EXPECT_EQ(cycle_.counters().published, 0u);
+  EXPECT_EQ(cycle_.counters().published, 1u);
+  EXPECT_EQ(cycle_.counters().failed, 0u);
+  const std::size_t br = LegKinematics::legIndex("br");
+  const LegKinematics& kin = cycle_.kinematics();
   for (std::size_t leg = 0; leg < kLegCount; ++leg)
-    EXPECT_TRUE(r.q[leg].allFinite());
-  EXPECT_FALSE(r.legs[2].reached);
-  EXPECT_TRUE(r.legs[0].reached);
+  {
+    ASSERT_TRUE(r.q[leg].allFinite());
+    EXPECT_TRUE(((r.q[leg] - kin.lowerLimits(leg)).array() >= 0.0).all()) << kLegNames[leg];
+    EXPECT_TRUE(((kin.upperLimits(leg) - r.q[leg]).array() >= 0.0).all()) << kLegNames[leg];
+    EXPECT_EQ(r.legs[leg].reached, leg != br) << kLegNames[leg];
+  }
+  // The other legs are exact; br is as close as the leg gets: fully stretched straight down, so its
+  // distance to the target is the target's depth minus the leg's reach, and no joint configuration
+  // sampled over the limit box is closer.
+  for (std::size_t leg = 0; leg < kLegCount; ++leg)
+    if (leg != br)
+      EXPECT_LT((kin.forward(leg, r.q[leg]) - nominal_[leg]).norm(), 1e-6);
+  const double achieved = (kin.forward(br, r.q[br]) - far_below).norm();
+  EXPECT_NEAR(achieved, r.legs[br].error, 1e-9);
+  double best_sampled = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d lo = kin.lowerLimits(br), hi = kin.upperLimits(br);
+  for (int a = 0; a <= 10; ++a)
+    for (int b = 0; b <= 10; ++b)
+      for (int c = 0; c <= 10; ++c)
+      {
+        const Eigen::Vector3d q = lo + (hi - lo).cwiseProduct(Eigen::Vector3d(a, b, c) / 10.0);
+        best_sampled = std::min(best_sampled, (kin.forward(br, q) - far_below).norm());
+      }
+  EXPECT_LE(achieved, best_sampled + 1e-9);
+  EXPECT_GT(achieved, 0.5);  // the leg is about 0.2 m long: the target really is out of reach
+
+  // The next cycle with reachable targets is answered exactly again.
+  shuffled(names, targets);
+  const IkCycleResult next = cycle_.solve(names, targets, 1.0033);
+  EXPECT_TRUE(next.ok);
+  EXPECT_TRUE(next.reached);
+  EXPECT_TRUE(next.error.empty());
+  EXPECT_EQ(cycle_.counters().unreachable, 1u);
+  EXPECT_EQ(cycle_.counters().published, 2u);
 }
 
 TEST_F(IkCycleTest, SeedsFromMeasuredAnglesWhenNoRecentSolution)
@@ -175,9 +213,3 @@ TEST_F(IkCycleTest, SeedsFromMeasuredAnglesWhenNoRecentSolution)
   EXPECT_EQ(cycle_.counters().reseeds, 3u);
 }
 }  // namespace
-
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}

@@ -1,6 +1,8 @@
 // rostest of ik_node / IkNodelet: foot targets in, /joint_commands out with the same stamps, FK of
 // the published angles (core library, URDF from /robot_description) reproduces the targets, a cycle
-// with a failing leg publishes nothing, and the failure shows in /diagnostics.
+// with an unreachable leg is answered with the nearest reachable angles (flagged in /diagnostics),
+// malformed input (NaN, a missing leg, a wrong frame_id) is not answered and counted, and the foot
+// target rate bounds reach the rate diagnostics (~expected_min_rate, ~expected_max_rate: 0 = none).
 #include "quadruped_ik/leg_kinematics.h"
 
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -68,12 +70,25 @@ protected:
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& s : msg->status)
     {
+      if (s.name.find("Foot target rate") != std::string::npos)
+      {
+        rate_status_seen_ = true;
+        for (const auto& kv : s.values)
+        {
+          if (kv.key == "Minimum acceptable frequency (Hz)")
+            min_rate_reported_ = std::stod(kv.value);
+          else if (kv.key == "Maximum acceptable frequency (Hz)")
+            max_rate_reported_ = std::stod(kv.value);
+        }
+      }
       if (s.name.find("IK solver") == std::string::npos)
         continue;
       for (const auto& kv : s.values)
       {
         if (kv.key == "failed cycles")
           failed_cycles_reported_ = std::stoi(kv.value);
+        else if (kv.key == "unreachable cycles")
+          unreachable_reported_ = std::stoi(kv.value);
         else if (kv.key == "seeded from joint_states")
           reseeds_reported_ = std::stoi(kv.value);
       }
@@ -145,6 +160,9 @@ protected:
   std::mutex mutex_;
   std::map<std::uint64_t, sensor_msgs::JointState> commands_;
   int failed_cycles_reported_ = -1;
+  int unreachable_reported_ = -1;
+  bool rate_status_seen_ = false;
+  double min_rate_reported_ = 0.0, max_rate_reported_ = 0.0;  // 0: the key was absent (no bound)
   int reseeds_reported_ = -1;
   bool probe_answered_ = false;
   static constexpr double kProbeEnd = 50.0;  // [s] stamps of the probes are below this
@@ -169,7 +187,7 @@ TEST_F(IkNodeTest, AnswersEveryCycleWithItsStampAndTheAnglesReachTheTargets)
   EXPECT_EQ(commands_.size(), sent.size());  // one answer per cycle, no others
 }
 
-TEST_F(IkNodeTest, FailingLegPublishesNothingForThatCycle)
+TEST_F(IkNodeTest, UnreachableLegIsAnsweredAndMalformedInputIsNot)
 {
   quadruped_msgs::FootTargets good1 = targets(200.0, 0.0, 0.0);
   quadruped_msgs::FootTargets unreachable = targets(200.0033, 0.0, 0.0);
@@ -179,8 +197,10 @@ TEST_F(IkNodeTest, FailingLegPublishesNothingForThatCycle)
   quadruped_msgs::FootTargets missing = targets(200.0099, 0.0, 0.0);
   missing.name.pop_back();
   missing.position.pop_back();
+  quadruped_msgs::FootTargets wrong_frame = targets(200.0115, 0.0, 0.0);
+  wrong_frame.header.frame_id = "odom";
   quadruped_msgs::FootTargets good2 = targets(200.0132, 0.005, 0.0);
-  for (const auto* m : {&good1, &unreachable, &nan, &missing, &good2})
+  for (const auto* m : {&good1, &unreachable, &nan, &missing, &wrong_frame, &good2})
   {
     pub_.publish(*m);
     ros::WallDuration(0.01).sleep();
@@ -189,27 +209,75 @@ TEST_F(IkNodeTest, FailingLegPublishesNothingForThatCycle)
   expectReproduces(good1);
   expectReproduces(good2);
   {
-    // Messages arrive in order: once good2 is answered, the failed cycles will not be.
+    // Messages arrive in order: once good2 is answered, the rejected cycles will not be.
     std::lock_guard<std::mutex> lock(mutex_);
-    EXPECT_EQ(commands_.count(unreachable.header.stamp.toNSec()), 0u);
     EXPECT_EQ(commands_.count(nan.header.stamp.toNSec()), 0u);
     EXPECT_EQ(commands_.count(missing.header.stamp.toNSec()), 0u);
+    EXPECT_EQ(commands_.count(wrong_frame.header.stamp.toNSec()), 0u);
+    // The unreachable cycle is answered: the three reachable legs exactly, br within its limits and
+    // as far down as it goes (short of the target), so the joint source is never left waiting.
+    const auto it = commands_.find(unreachable.header.stamp.toNSec());
+    ASSERT_NE(it, commands_.end()) << "no /joint_commands for the cycle with an unreachable leg";
+    const sensor_msgs::JointState& cmd = it->second;
+    ASSERT_EQ(cmd.position.size(), 12u);
+    for (std::size_t leg = 0; leg < kLegCount; ++leg)
+    {
+      Eigen::Vector3d q;
+      for (std::size_t j = 0; j < 3; ++j)
+      {
+        q(j) = cmd.position[leg * 3 + j];
+        EXPECT_GE(q(j), kin_->lowerLimits(leg)(j));
+        EXPECT_LE(q(j), kin_->upperLimits(leg)(j));
+      }
+      const auto& t = unreachable.position[leg];
+      const double miss = (kin_->forward(leg, q) - Eigen::Vector3d(t.x, t.y, t.z)).norm();
+      if (leg == 2)
+      {
+        EXPECT_GT(miss, 0.5) << "br cannot reach 1 m below the body";
+        EXPECT_LT(kin_->forward(leg, q).z(), -0.18) << "br should be stretched towards its target";
+      }
+      else
+        EXPECT_LT(miss, 1e-6) << kLegNames[leg];
+    }
   }
-  // The failures are counted in /diagnostics (published about once a second).
+  // Counted in /diagnostics (published about once a second): 3 rejected, 1 answered short.
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
-  int reported = -1;
+  int failed = -1, short_cycles = -1;
   while (ros::WallTime::now() < deadline)
   {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      reported = failed_cycles_reported_;
+      failed = failed_cycles_reported_;
+      short_cycles = unreachable_reported_;
     }
-    if (reported >= 3)
+    if (failed >= 3 && short_cycles >= 1)
       break;
     ros::WallDuration(0.05).sleep();
   }
-  EXPECT_EQ(reported, 3);
+  EXPECT_EQ(failed, 3);
+  EXPECT_EQ(short_cycles, 1);
 }
+
+TEST_F(IkNodeTest, RateDiagnosticsUseTheConfiguredBounds)
+{
+  ros::NodeHandle pnh("~");
+  double expected_min = -1.0, expected_max = -1.0;
+  ASSERT_TRUE(pnh.getParam("expected_min_rate", expected_min)) << "the .test file sets ~expected_min_rate";
+  ASSERT_TRUE(pnh.getParam("expected_max_rate", expected_max)) << "the .test file sets ~expected_max_rate";
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
+  bool seen = false;
+  while (!seen && ros::WallTime::now() < deadline)
+  {
+    ros::WallDuration(0.05).sleep();
+    std::lock_guard<std::mutex> lock(mutex_);
+    seen = rate_status_seen_;
+  }
+  ASSERT_TRUE(seen) << "no \"Foot target rate\" status in /diagnostics";
+  std::lock_guard<std::mutex> lock(mutex_);
+  EXPECT_DOUBLE_EQ(min_rate_reported_, expected_min);
+  EXPECT_DOUBLE_EQ(max_rate_reported_, expected_max);
+}
+
 TEST_F(IkNodeTest, SeedsFromJointStatesAfterAPause)
 {
   // Measured angles: the middle of the joint ranges, slightly off.

@@ -99,6 +99,61 @@ TEST_F(LegKinematicsTest, NominalStanceFeetUnderTheHips)
   }
 }
 
+TEST_F(LegKinematicsTest, FootPositionsOfNamedAnglesAndFootRadiusFromTheUrdf)
+{
+  const auto stance = quadruped_ik_test::nominalStance();
+  const auto feet = kin_.footPositions(stance);
+  for (std::size_t leg = 0; leg < kLegCount; ++leg)
+  {
+    Eigen::Vector3d q;
+    for (std::size_t j = 0; j < kJointsPerLeg; ++j)
+      q(j) = stance.at(kin_.jointNames(leg)[j]);
+    EXPECT_LT((feet[leg] - kin_.forward(leg, q)).norm(), 1e-12) << kLegNames[leg];
+  }
+  auto missing = stance;
+  missing.erase("bl_knee");
+  try
+  {
+    kin_.footPositions(missing);
+    ADD_FAILURE() << "a missing joint was accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("bl_knee"), std::string::npos) << e.what();
+  }
+  auto nan = stance;
+  nan["fr_hip_roll"] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(kin_.footPositions(nan), std::invalid_argument);
+
+  const auto model = urdf::parseURDF(quadruped_ik_test::urdf());
+  const auto sphere = std::static_pointer_cast<const urdf::Sphere>(model->getLink("fr_foot")->collision->geometry);
+  EXPECT_DOUBLE_EQ(kin_.footRadius(), sphere->radius);
+  // nominal_stance.yaml: foot centre 0.14 m below base_link with the body 0.15 m up: a 0.01 m sphere.
+  EXPECT_NEAR(kin_.footRadius(), 0.01, 1e-12);
+}
+
+TEST(LegKinematicsConstruction, FootWithoutASphereHasNoRadius)
+{
+  std::string xml = quadruped_ik_test::urdf();
+  // Drop br_foot's collision: the chains still build, the radius is refused with the link named.
+  const std::size_t link = xml.find("<link name=\"br_foot\"");
+  ASSERT_NE(link, std::string::npos);
+  const std::size_t begin = xml.find("<collision", link), end = xml.find("</collision>", link);
+  ASSERT_LT(begin, end);
+  ASSERT_LT(end, xml.find("</link>", link));
+  xml.erase(begin, end + std::string("</collision>").size() - begin);
+  const LegKinematics kin(xml);
+  try
+  {
+    kin.footRadius();
+    ADD_FAILURE() << "a foot without a sphere gave a radius";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("br_foot"), std::string::npos) << e.what();
+  }
+}
+
 // The joint box maps onto the whole reachable workspace: a grid over it, limits included, is a
 // grid of targets covering that workspace up to its boundary.
 TEST_F(LegKinematicsTest, RoundTripOverTheWorkspaceWarmStart)

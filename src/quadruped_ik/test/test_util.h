@@ -5,26 +5,17 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 
+#include <quadruped_common/files.h>
 #include <yaml-cpp/yaml.h>
 
 namespace quadruped_ik_test
 {
-inline std::string readFile(const std::string& path)
-{
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 inline std::string urdf()
 {
-  static const std::string xml = readFile(URDF_PATH);
+  static const std::string xml = quadruped_common::readTextFile(URDF_PATH);
   return xml;
 }
 

@@ -3,6 +3,7 @@
 // into the world. Time is passed as an argument (seconds, any epoch); nothing reads a clock.
 #pragma once
 
+#include <quadruped_common/angles.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -10,16 +11,22 @@
 
 namespace quadruped_attitude
 {
-// Equation (10) of the paper: heading theta of the body x axis from the world X axis,
-// theta = atan2(2(z_w z_z + z_x z_y), 1 - 2(z_y^2 + z_z^2)), counter-clockwise positive (ENU).
-// atan2 instead of the paper's arctan so that the full (-pi, pi] range comes out.
-double yawFromQuaternion(const Eigen::Quaterniond& q);
-// Roll and pitch of the same Z-Y-X (yaw-pitch-roll) decomposition, REP-103 signs.
-double rollFromQuaternion(const Eigen::Quaterniond& q);
-double pitchFromQuaternion(const Eigen::Quaterniond& q);
+// Eigen adapters of quadruped_common/angles.h: yaw theta of the paper's eq. (10) (counter-clockwise
+// positive, ENU, full (-pi, pi] range), and roll and pitch of the same Z-Y-X decomposition.
+inline double yawFromQuaternion(const Eigen::Quaterniond& q)
+{
+  return quadruped_common::yawFromQuaternion(q.w(), q.x(), q.y(), q.z());
+}
+inline double rollFromQuaternion(const Eigen::Quaterniond& q)
+{
+  return quadruped_common::rollFromQuaternion(q.w(), q.x(), q.y(), q.z());
+}
+inline double pitchFromQuaternion(const Eigen::Quaterniond& q)
+{
+  return quadruped_common::pitchFromQuaternion(q.w(), q.x(), q.y(), q.z());
+}
+using quadruped_common::wrapAngle;
 Eigen::Quaterniond quaternionFromRpy(double roll, double pitch, double yaw);
-// Wrap an angle to (-pi, pi].
-double wrapAngle(double a);
 
 struct AttitudeFilterParams
 {

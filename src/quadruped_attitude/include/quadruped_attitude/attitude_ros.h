@@ -24,10 +24,6 @@ namespace quadruped_attitude
 // them; throws std::invalid_argument.
 AttitudeFilterParams loadFilterParams(const ros::NodeHandle& pnh);
 
-// Warn about parameters in the node's private namespace that it does not read (typos in YAML).
-// Returns their names.
-std::vector<std::string> warnUnknownParams(const ros::NodeHandle& pnh, const std::vector<std::string>& known);
-
 class AttitudeRos
 {
 public:
@@ -55,14 +51,16 @@ private:
   ros::Publisher pub_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<AttitudeFilterConfig>> reconfigure_server_;
-  double stale_timeout_ = 1.0;  // [s]
+  // Node parameters, their defaults (the filter's are AttitudeFilterParams'):
+  double expected_rate_ = 200.0;  // [Hz] of /imu/data_raw (the MPU-9250 at its 200 Hz sample rate)
+  double stale_timeout_ = 1.0;    // [s] no /imu/data_raw for this long: stale in diagnostics
+  std::string frame_id_;          // output frame; empty: keep the input's (imu_link)
   ros::WallTime start_wall_;
   ros::WallTime last_imu_wall_;
   ros::WallTime last_mag_wall_;
   bool have_imu_ = false;
   bool have_mag_ = false;
   unsigned long published_ = 0;
-  std::string frame_id_;
   std::string unknown_params_;  // for the diagnostics
 };
 

@@ -14,6 +14,7 @@
 
 #include "quadruped_attitude/calibration.h"
 #include "quadruped_attitude/mpu9250.h"
+#include "quadruped_attitude/simulated_mpu9250.h"
 
 namespace quadruped_attitude
 {

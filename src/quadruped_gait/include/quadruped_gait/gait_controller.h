@@ -193,6 +193,15 @@ private:
   Eigen::Vector3d measuredFoot(std::size_t leg, const LegJoints* measured, const Eigen::Vector3d& fallback) const;
   void walkStep(double t, double dt, const LegJoints* measured, bool stopping);
   bool atNominal() const;
+  // Pieces of update(), in the order it runs them:
+  double advanceClock(double t);  // dt of this cycle (clamped to max_dt), body height ramp
+  void stepMode(double t, double dt, const LegJoints* measured);  // the mode state machine
+  void interpolate(double t);                                     // standing up / sitting down (cosine blend)
+  void holdFeet(bool sat);  // standing or sat: feet at their nominal / sit positions
+  void updateOdometry(double t, double dt, bool moving);
+  bool updateAttitudeReference(double t, double dt);                 // true: apply attitude damping this cycle
+  double attitudeDampingOffset(const Eigen::Vector3d& p) const;      // dz of a foot at p [m]
+  Eigen::Vector3d servoLagOffset(std::size_t leg, double dt) const;  // tau dp/dt [m]
 
   GaitParams params_;
   ForwardKinematics fk_;

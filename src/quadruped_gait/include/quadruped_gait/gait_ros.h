@@ -31,16 +31,14 @@
 #include "quadruped_gait/gait_controller.h"
 #include "quadruped_ik/leg_kinematics.h"
 
+#include <quadruped_common/joint_index.h>
+
 namespace quadruped_gait
 {
-// Reads every gait parameter from the private handle `pnh` (see quadruped_bringup/config/gait.yaml)
-// and the nominal stance x/y from FK of ~nominal_stance. Throws std::runtime_error naming the
-// missing/bad parameter.
-// Radius of the foot collision spheres <leg>_foot in the URDF [m]; throws std::runtime_error if a
-// foot has no sphere or the four differ.
-double footRadiusFromUrdf(const std::string& urdf_xml);
-
-GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinematics& kinematics, double foot_radius,
+// Reads every gait parameter from the private handle `pnh` (see quadruped_bringup/config/gait.yaml),
+// the nominal stance x/y from FK of ~nominal_stance and the foot radius from the URDF (both via
+// `kinematics`). Throws std::runtime_error naming the missing/bad parameter.
+GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinematics& kinematics,
                       std::map<std::string, GaitPattern>& presets);
 
 class GaitRos
@@ -83,10 +81,9 @@ private:
   ros::Time last_marker_;
   double last_t_ = 0.0;
 
-  // Joint lookup for the layout of the last /joint_states (re-built when the names change).
-  std::array<std::array<std::string, quadruped_ik::kJointsPerLeg>, kLegs> joint_names_;
-  std::vector<std::string> last_names_;
-  std::array<std::array<int, quadruped_ik::kJointsPerLeg>, kLegs> joint_index_{};
+  // The 12 leg joints (legs fr, fl, br, bl, root to tip) in the last /joint_states.
+  quadruped_common::JointIndex joint_index_;
+  std::vector<double> joint_buffer_;
   std::size_t incomplete_joint_states_ = 0;
   std::size_t rejected_imu_ = 0;
 

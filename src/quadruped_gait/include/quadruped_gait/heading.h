@@ -7,10 +7,7 @@
 
 namespace quadruped_gait
 {
-// Yaw of the quaternion (w, x, y, z) (eq. 10, with atan2 so that all four quadrants are right) [rad].
-double yawFromQuaternion(double w, double x, double y, double z);
-// Wraps an angle to (-pi, pi].
-double wrapAngle(double a);
+// (Yaw of a quaternion, eq. 10, and the angle wrap are quadruped_common/angles.h.)
 
 // omega_d = omega_cmd + K_theta * wrap(theta_ref - theta) (eq. 11 plus the feed-forward that removes
 // the lag omega_cmd / K_theta of a pure P law); theta_ref integrates omega_cmd from the start of walking.

@@ -1,9 +1,15 @@
 // ROS-free logic of ik_node for one control cycle: map named foot targets to the four legs, solve
 // IK for all of them warm-started from the previous cycle (or from the measured joint angles),
-// and decide whether the cycle may be published (only if every leg reached its target).
+// and decide whether the cycle may be published. Every well-formed cycle is answered: a leg whose
+// target is out of reach gets the nearest reachable, limit-respecting solution (flagged, counted),
+// because a cycle without /joint_commands stalls the lockstep simulator for its wall-clock timeout
+// (docs/architecture.md, "Control cycle"). Only malformed or non-finite input goes unanswered: there
+// is no target to be near to.
 #pragma once
 
 #include "quadruped_ik/leg_kinematics.h"
+
+#include <quadruped_common/joint_index.h>
 
 #include <Eigen/Core>
 
@@ -23,19 +29,20 @@ struct IkCycleOptions
 
 struct IkCycleResult
 {
-  bool ok = false;                           // true: every leg reached its target, `q` may be published
+  bool ok = false;                           // true: `q` may be published (well-formed input)
+  bool reached = false;                      // true: every leg reached its target (ok and no fallback)
   std::array<Eigen::Vector3d, kLegCount> q;  // per leg, kLegNames order [rad]
   std::array<IkResult, kLegCount> legs;
-  std::string error;  // why the cycle failed (empty when ok)
+  std::string error;  // why the input was rejected, or which legs fell short (empty when reached)
 };
 
 struct IkCycleCounters
 {
   std::uint64_t cycles = 0;       // foot-target messages handled
-  std::uint64_t published = 0;    // cycles with a complete solution
-  std::uint64_t failed = 0;       // cycles not published (sum of the next two)
+  std::uint64_t published = 0;    // cycles answered (every leg reached, or nearest reachable for some)
+  std::uint64_t failed = 0;       // cycles not answered (== bad_input)
   std::uint64_t bad_input = 0;    // malformed or non-finite foot targets
-  std::uint64_t unreachable = 0;  // cycles with at least one unreachable leg
+  std::uint64_t unreachable = 0;  // published cycles with at least one leg at its nearest reachable point
   std::uint64_t unreachable_legs = 0;
   std::uint64_t bad_joint_states = 0;  // measured joint states ignored (incomplete, non-finite)
   std::uint64_t reseeds = 0;           // solves seeded from the measured joint angles
@@ -62,8 +69,9 @@ public:
 
   // Solve one cycle. `names` and `targets` (m) must hold each of fr, fl, br, bl exactly once, in
   // any order; `frame_id` must be empty or the chains' base link; `t` [s] is the cycle's stamp.
-  // On success the solution becomes the next warm start; on failure the warm start stays the last
-  // published solution. Never throws for bad input: it is reported in the result.
+  // A published solution (reached or nearest reachable) becomes the next warm start; on rejected
+  // input the warm start stays the last published solution. Never throws for bad input: it is
+  // reported in the result.
   IkCycleResult solve(const std::vector<std::string>& names, const std::vector<Eigen::Vector3d>& targets, double t,
                       const std::string& frame_id = std::string());
 
@@ -86,8 +94,8 @@ private:
   double t_solution_ = 0.0;
   std::array<Eigen::Vector3d, kLegCount> measured_;
   bool have_measured_ = false;
-  std::vector<std::string> measured_names_;                               // name list the index was built for
-  std::array<std::array<int, kJointsPerLeg>, kLegCount> measured_index_;  // joint -> /joint_states index, -1: absent
+  quadruped_common::JointIndex measured_index_;  // the 12 leg joints in /joint_states
+  std::vector<double> measured_buffer_;          // gathered positions, command order
   bool last_reseeded_ = false;
   IkCycleCounters counters_;
 };

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ class Chain;
 
 namespace quadruped_ik
 {
-// Leg order used everywhere in the stack (DESIGN.md section 2).
+// Leg order used everywhere in the stack (docs/architecture.md, "Frames and names").
 constexpr std::array<const char*, 4> kLegNames = {"fr", "fl", "br", "bl"};
 constexpr std::size_t kLegCount = 4;
 constexpr std::size_t kJointsPerLeg = 3;  // hip_roll, hip_pitch, knee
@@ -73,6 +74,13 @@ public:
   // Midpoint of the joint limits: a seed on the knee branch the limits allow.
   Eigen::Vector3d midRange(std::size_t leg) const;
   const IkOptions& options() const;
+  // Radius [m] of the sphere collision of the four foot links (<leg> + foot_suffix), the offset between
+  // a foot frame and the ground. Throws std::invalid_argument if a foot has no sphere or the four differ.
+  double footRadius() const;
+  // Foot positions in base_link [m] for named joint angles [rad] (e.g. the nominal stance of
+  // quadruped_description/config/nominal_stance.yaml); extra names are ignored. Throws
+  // std::invalid_argument naming the first leg joint that is missing or not finite.
+  std::array<Eigen::Vector3d, kLegCount> footPositions(const std::map<std::string, double>& joint_angles) const;
 
 private:
   struct Impl;

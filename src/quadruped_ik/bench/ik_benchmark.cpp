@@ -5,9 +5,11 @@
 //
 // usage: ik_benchmark URDF STANCE_YAML [--period s] [--duty-factor b] [--step-height m] [--vx m/s]
 //                     [--vy m/s] [--dt s] [--seconds s]
-// Defaults are a trot of quadruped_bringup's gait parameters (DESIGN.md section 6).
+// Defaults are a trot of quadruped_bringup's gait parameters (docs/architecture.md, "Parameters").
 #include "quadruped_ik/closed_form_leg.h"
 #include "quadruped_ik/leg_kinematics.h"
+
+#include <quadruped_common/files.h>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -15,9 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -29,16 +29,6 @@ namespace
 using Clock = std::chrono::steady_clock;
 using quadruped_ik::kLegCount;
 using Targets = std::array<Eigen::Vector3d, kLegCount>;
-
-std::string readFile(const std::string& path)
-{
-  std::ifstream in(path);
-  if (!in)
-    throw std::runtime_error("cannot read " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::map<std::string, double> readFlatYaml(const std::string& path)
 {
@@ -142,7 +132,7 @@ int main(int argc, char** argv)
   }
   try
   {
-    const quadruped_ik::LegKinematics kin(readFile(argv[1]));
+    const quadruped_ik::LegKinematics kin(quadruped_common::readTextFile(argv[1]));
     const auto stance = readFlatYaml(argv[2]);
     Targets nominal;
     Targets q_nominal;

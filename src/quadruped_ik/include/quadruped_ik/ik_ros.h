@@ -4,6 +4,8 @@
 
 #include "quadruped_ik/ik_cycle.h"
 
+#include <cstdint>
+
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <quadruped_msgs/FootTargets.h>
@@ -17,14 +19,14 @@
 
 namespace quadruped_ik
 {
-class IkNode
+class IkRos
 {
 public:
   // nh: namespace of the topics and of robot_description; pnh: private parameters.
   // `name` is the node (or nodelet) name used in diagnostics.
   // Throws std::runtime_error / std::invalid_argument with a clear message on a missing URDF or
   // an invalid parameter.
-  IkNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
+  IkRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
 
 private:
   void onFootTargets(const quadruped_msgs::FootTargets::ConstPtr& msg);
@@ -46,10 +48,12 @@ private:
 
   // Since the last diagnostics report:
   std::uint64_t failed_at_report_ = 0;
+  std::uint64_t unreachable_at_report_ = 0;
   double solve_time_sum_ = 0.0, solve_time_max_ = 0.0;  // [s]
   std::uint64_t solves_since_report_ = 0;
   bool last_ok_ = true;
   bool have_targets_ = false;
-  std::string last_error_;
+  std::string last_error_;      // last rejected input
+  std::string last_shortfall_;  // last cycle published with an unreachable leg
 };
 }  // namespace quadruped_ik
