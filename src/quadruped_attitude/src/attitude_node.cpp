@@ -6,6 +6,8 @@
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "attitude_node");
+  // roscpp shuts down (logging included) with its last NodeHandle: keep one so the FATAL below prints.
+  ros::NodeHandle keep_alive;
   try
   {
     quadruped_attitude::AttitudeRos node(ros::NodeHandle(), ros::NodeHandle("~"));

@@ -55,8 +55,8 @@ ImuCalibration loadCalibration(const ros::NodeHandle& pnh)
 
 Mpu9250Ros::Mpu9250Ros(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh)
 {
-  // Documented defaults (mpu9250.yaml holds the robot's values).
-  pnh_.param("i2c_device", device_, std::string("/dev/i2c-1"));
+  // Defaults: the members (mpu9250_ros.h) and Mpu9250Config; config/mpu9250.yaml documents every key.
+  pnh_.param("i2c_device", device_, device_);
   int address = config_.address;
   pnh_.param("address", address, address);
   if (address < 0x08 || address > 0x77)
@@ -83,12 +83,11 @@ Mpu9250Ros::Mpu9250Ros(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
           .toRotationMatrix();
   pnh_.param("apply_calibration", apply_calibration_, apply_calibration_);
   calibration_ = loadCalibration(pnh_);
-  double gyro_density = 1.75e-4, accel_density = 2.94e-3, mag_noise = 0.6e-6;  // MPU-9250 / AK8963 datasheet
-  pnh_.param("gyro_noise_density", gyro_density, gyro_density);
-  pnh_.param("accel_noise_density", accel_density, accel_density);
-  pnh_.param("mag_noise", mag_noise, mag_noise);
-  bool subtract_delay = true;
-  pnh_.param("stamp_subtract_filter_delay", subtract_delay, subtract_delay);
+  pnh_.param("gyro_noise_density", gyro_noise_density_, gyro_noise_density_);
+  pnh_.param("accel_noise_density", accel_noise_density_, accel_noise_density_);
+  pnh_.param("mag_noise", mag_noise_, mag_noise_);
+  pnh_.param("stamp_subtract_filter_delay", subtract_filter_delay_, subtract_filter_delay_);
+  const double gyro_density = gyro_noise_density_, accel_density = accel_noise_density_, mag_noise = mag_noise_;
   if (!(reconnect_period_ > 0.0) || !(gyro_density > 0.0) || !(accel_density > 0.0) || !(mag_noise > 0.0) ||
       !mounting_.allFinite())
   {
@@ -99,7 +98,7 @@ Mpu9250Ros::Mpu9250Ros(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   gyro_variance_ = gyro_density * gyro_density * bw;
   accel_variance_ = accel_density * accel_density * bw;
   mag_variance_ = mag_noise * mag_noise;
-  group_delay_ = subtract_delay ? regs.group_delay_s : 0.0;
+  group_delay_ = subtract_filter_delay_ ? regs.group_delay_s : 0.0;
 
   quadruped_common::warnUnknownParams(pnh_, {"i2c_device",
                                              "address",

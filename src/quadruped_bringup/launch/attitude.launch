@@ -2,7 +2,7 @@
   <!-- IMU chain: mpu9250_node (robot) and the attitude filter (node or nodelet). In sim, sim_node
        publishes /imu/data_raw and /imu/mag: driver:=false. -->
   <arg name="driver" default="true" doc="start mpu9250_node (false when sim_node provides the IMU)"/>
-  <arg name="i2c_device" default="/dev/i2c-1" doc="i2c-dev adapter; 'sim' for the simulated register map"/>
+  <arg name="i2c_device" default="" doc="i2c-dev adapter; 'sim' for the simulated register map; empty: the node's default"/>
   <arg name="calibration_file" default="" doc="calibration YAML from calibrate_imu (overrides mpu9250.yaml)"/>
   <!-- Empty: the node's default (AttitudeFilterParams / AttitudeRos; documented in config/attitude.yaml). -->
   <arg name="use_mag" default="" doc="magnetometer yaw in the filter (true/false); empty: the filter's default"/>
@@ -12,7 +12,7 @@
   <node if="$(arg driver)" pkg="quadruped_attitude" type="mpu9250_node" name="mpu9250_node" output="screen">
     <rosparam command="load" file="$(find quadruped_bringup)/config/mpu9250.yaml"/>
     <rosparam if="$(eval calibration_file != '')" command="load" file="$(arg calibration_file)"/>
-    <param name="i2c_device" value="$(arg i2c_device)"/>
+    <param if="$(eval i2c_device != '')" name="i2c_device" value="$(arg i2c_device)"/>
   </node>
 
   <node if="$(eval manager == '')" pkg="quadruped_attitude" type="attitude_node" name="attitude_node"

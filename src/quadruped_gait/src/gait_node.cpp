@@ -5,6 +5,8 @@
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "gait_node");
+  // roscpp shuts down (logging included) with its last NodeHandle: keep one so the FATAL below prints.
+  ros::NodeHandle keep_alive;
   try
   {
     quadruped_gait::GaitRos node(ros::NodeHandle(), ros::NodeHandle("~"));

@@ -180,9 +180,10 @@ class GaitNodeTest(unittest.TestCase):
         self.wait_diag(": gait", lambda s, v: v.get("mode") == "standing" and s.level == DiagnosticStatus.OK, 5.0)
         rate = self.wait_diag("joint_states answered", lambda s, v: "Events in window" in v, 5.0)
         values = {kv.key: kv.value for kv in rate.values}
+        # 1 / control_period +-20 %, which diagnostic_updater widens by the node's 10 % tolerance.
         expected = 1.0 / rospy.get_param("/gait_node/control_period")
-        self.assertAlmostEqual(float(values["Minimum acceptable frequency (Hz)"]), 0.8 * expected, delta=1e-3)
-        self.assertAlmostEqual(float(values["Maximum acceptable frequency (Hz)"]), 1.2 * expected, delta=1e-3)
+        self.assertAlmostEqual(float(values["Minimum acceptable frequency (Hz)"]), 0.8 * 0.9 * expected, delta=1e-3)
+        self.assertAlmostEqual(float(values["Maximum acceptable frequency (Hz)"]), 1.2 * 1.1 * expected, delta=1e-3)
         self.assertGreater(int(values["Events in window"]), 0)
 
         # Walk forward: legs swing, odometry advances.
@@ -313,12 +314,14 @@ class GaitNodeTest(unittest.TestCase):
 
     def test_2_dynamic_reconfigure(self):
         self.assertTrue(self.wait_mode(["standing"], 20.0))
-        client = dynamic_reconfigure.client.Client("gait_node", timeout=10.0)
         # Seeded with the YAML's values (the .cfg defaults are different on purpose).
+        with open(rospy.get_param("~gait_config")) as f:
+            yaml_values = yaml.safe_load(f)
+        client = dynamic_reconfigure.client.Client("gait_node", timeout=10.0)
         config = client.get_configuration(timeout=10.0)
-        self.assertAlmostEqual(config["period"], rospy.get_param("/gait_node/period"))
-        self.assertAlmostEqual(config["body_height"], rospy.get_param("/gait_node/body_height"))
-        self.assertAlmostEqual(config["heading_gain"], rospy.get_param("/gait_node/heading_gain"))
+        for key in ("period", "step_height", "body_height", "heading_gain"):
+            self.assertAlmostEqual(config[key], yaml_values[key], msg=key)
+        self.assertAlmostEqual(config["duty_factor"], yaml_values["gaits"][yaml_values["gait"]]["duty_factor"])
 
         # Body height: the stance feet move to -(h - r), ramped.
         client.update_configuration({"body_height": 0.16})
@@ -331,9 +334,8 @@ class GaitNodeTest(unittest.TestCase):
                                         and abs(self.state.duty_factor - 0.65) < 1e-9, 10.0),
                         "period/duty factor not applied: %.3f %.3f" % (self.state.period, self.state.duty_factor))
         self.assertTrue(self.wait_until(lambda: abs(self.last_target().position[0].z + 0.14) < 1e-6, 10.0))
-        client.update_configuration({"period": rospy.get_param("/gait_node/period"),
-                                     "duty_factor": 0.6})
-        self.assertTrue(self.wait_until(lambda: abs(self.state.period - 0.5) < 1e-9, 10.0))
+        client.update_configuration({"period": yaml_values["period"], "duty_factor": config["duty_factor"]})
+        self.assertTrue(self.wait_until(lambda: abs(self.state.period - yaml_values["period"]) < 1e-9, 10.0))
 
     def test_3_missing_parameter_refuses_to_start(self):
         # A second gait_node with gait.yaml minus one required parameter: it must exit non-zero and

@@ -4,6 +4,8 @@
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "ik_node");
+  // roscpp shuts down (logging included) with its last NodeHandle: keep one so the FATAL below prints.
+  ros::NodeHandle keep_alive;
   try
   {
     quadruped_ik::IkRos node(ros::NodeHandle(), ros::NodeHandle("~"), ros::this_node::getName());

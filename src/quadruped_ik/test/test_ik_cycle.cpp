@@ -147,12 +147,15 @@ TEST_F(IkCycleTest, OneUnreachableLegIsAnsweredWithItsNearestReachableSolution)
     EXPECT_TRUE(((kin.upperLimits(leg) - r.q[leg]).array() >= 0.0).all()) << kLegNames[leg];
     EXPECT_EQ(r.legs[leg].reached, leg != br) << kLegNames[leg];
   }
-  // The other legs are exact; br is as close as the leg gets: fully stretched straight down, so its
-  // distance to the target is the target's depth minus the leg's reach, and no joint configuration
-  // sampled over the limit box is closer.
+  // The other legs are exact; br is as close as the leg gets: no joint configuration sampled over the
+  // limit box is closer to the target.
   for (std::size_t leg = 0; leg < kLegCount; ++leg)
+  {
     if (leg != br)
+    {
       EXPECT_LT((kin.forward(leg, r.q[leg]) - nominal_[leg]).norm(), 1e-6);
+    }
+  }
   const double achieved = (kin.forward(br, r.q[br]) - far_below).norm();
   EXPECT_NEAR(achieved, r.legs[br].error, 1e-9);
   double best_sampled = std::numeric_limits<double>::infinity();

@@ -237,7 +237,9 @@ TEST_F(IkNodeTest, UnreachableLegIsAnsweredAndMalformedInputIsNot)
         EXPECT_LT(kin_->forward(leg, q).z(), -0.18) << "br should be stretched towards its target";
       }
       else
+      {
         EXPECT_LT(miss, 1e-6) << kLegNames[leg];
+      }
     }
   }
   // Counted in /diagnostics (published about once a second): 3 rejected, 1 answered short.

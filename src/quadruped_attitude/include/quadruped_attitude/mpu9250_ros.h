@@ -33,7 +33,12 @@ private:
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
-  std::string device_;
+  // Node parameters and their defaults (the chip's are Mpu9250Config's; config/mpu9250.yaml documents all).
+  std::string device_ = "/dev/i2c-1";     // i2c-dev adapter of the UP board header; "sim": simulated register map
+  double gyro_noise_density_ = 1.75e-4;   // [rad/s/sqrt(Hz)] MPU-9250 datasheet 0.01 deg/s/sqrt(Hz)
+  double accel_noise_density_ = 2.94e-3;  // [m/s^2/sqrt(Hz)] MPU-9250 datasheet 300 ug/sqrt(Hz)
+  double mag_noise_ = 0.6e-6;             // [T] AK8963 per-sample noise
+  bool subtract_filter_delay_ = true;     // stamp = data-ready time - DLPF group delay
   Mpu9250Config config_;
   ImuCalibration calibration_;
   bool apply_calibration_ = true;
