@@ -170,19 +170,19 @@ protected:
 
 TEST_F(IkNodeTest, AnswersEveryCycleWithItsStampAndTheAnglesReachTheTargets)
 {
+  // Lockstep like the simulator: the next cycle is sent once this one is answered, so a loaded machine
+  // (a starved node dropping queued messages) cannot make a cycle vanish.
   std::vector<quadruped_msgs::FootTargets> sent;
   for (int k = 0; k < 50; ++k)
   {
     // A forward sweep with a little lift: every cycle a different target.
     sent.push_back(targets(100.0 + 0.0033 * k, -0.025 + 0.001 * k, 0.01 * std::sin(0.2 * k)));
     pub_.publish(sent.back());
-    ros::WallDuration(0.004).sleep();
+    ASSERT_TRUE(waitFor(sent.back().header.stamp.toNSec(), 5.0))
+        << "no /joint_commands for stamp " << sent.back().header.stamp;
   }
   for (const auto& m : sent)
-  {
-    ASSERT_TRUE(waitFor(m.header.stamp.toNSec(), 5.0)) << "no /joint_commands for stamp " << m.header.stamp;
     expectReproduces(m);
-  }
   std::lock_guard<std::mutex> lock(mutex_);
   EXPECT_EQ(commands_.size(), sent.size());  // one answer per cycle, no others
 }
