@@ -9,15 +9,18 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/rosinstall.test)
-  # sim_node alone in lockstep (determinism, reset, services), and sim.launch headless.
+  # sim_node and its nodelet alone in lockstep (determinism, reset, services, commands), sim.launch headless,
+  # and sim.launch with the demo and the true attitude.
   add_rostest(test/sim_node.test)
+  add_rostest(test/sim_nodelet.test)
   add_rostest(test/sim_launch.test)
+  add_rostest(test/sim_launch_demo.test)
   # launch/attitude.launch on the simulated MPU-9250 register map.
   add_rostest(test/attitude_launch.test)
   # gait_node / its nodelet with gait.yaml (quadruped_gait's interface test).
   add_rostest(test/gait_node.test)
   add_rostest(test/gait_nodelet.test)
-  # Simulator walking trials (lockstep, fixed seed; sim + ik + gait), measured on /sim/ground_truth.
+  # Simulator walking trials (lockstep, fixed seed; sim + ik + gait + attitude), measured on /sim/ground_truth.
   foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope_long_stance
           stand_still turn_left_05 turn_right_05)
     add_rostest(test/sim_${trial}.test)
@@ -25,5 +28,10 @@ if(CATKIN_ENABLE_TESTING)
   # Simulator trials with the attitude filter in the loop (sim + ik + gait + attitude_node, lockstep).
   foreach(trial attitude_accuracy fig7_correction_off fig7_correction_on)
     add_rostest(test/sim_${trial}.test)
+  endforeach()
+  # The trials above run sim, ik, gait and attitude as nodelets in one process; these run the same loop
+  # as separate processes (sim.launch nodelet:=false).
+  foreach(trial forward_010 turn_left_05 fig7_correction_on)
+    add_rostest(test/sim_${trial}_processes.test)
   endforeach()
 endif()

@@ -54,7 +54,7 @@ install(TARGETS gait_benchmark gait_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BI
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/demo_walk.py scripts/ground_truth_to_imu.py scripts/teleop_key.py
+catkin_install_python(PROGRAMS scripts/demo_walk.py scripts/teleop_key.py
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

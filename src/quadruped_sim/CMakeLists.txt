@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_sim)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs quadruped_msgs
-                                        roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet pluginlib
+                                        quadruped_common quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -12,8 +12,8 @@ pkg_check_modules(ODE REQUIRED ode)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs quadruped_msgs roscpp rosgraph_msgs
-                 sensor_msgs std_msgs std_srvs
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet quadruped_common quadruped_msgs roscpp
+                 rosgraph_msgs sensor_msgs std_msgs std_srvs
   DEPENDS EIGEN3 urdfdom)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -23,15 +23,21 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
 
 # ROS-free core: model import, terrain, sensor and human models, the ODE world.
-add_library(${PROJECT_NAME}_core src/robot_model.cpp src/sensor_models.cpp src/simulator.cpp src/terrain.cpp)
+add_library(${PROJECT_NAME}_core src/human_model.cpp src/robot_model.cpp src/sensor_models.cpp src/servo_model.cpp
+                                 src/simulator.cpp src/terrain.cpp)
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${WARN})
-target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${ODE_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${ODE_LIBRARIES} ${quadruped_common_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
-# ROS wrapper.
-add_executable(sim_node src/sim_node.cpp)
+# ROS wrapper (one class, SimRos) as a nodelet library; sim_node is a 5-line main around the same class.
+add_library(${PROJECT_NAME}_nodelet src/sim_ros.cpp src/sim_nodelet.cpp)
+target_compile_options(${PROJECT_NAME}_nodelet PRIVATE ${WARN})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
+
+add_executable(sim_node src/sim_node_main.cpp)
 target_compile_options(sim_node PRIVATE ${WARN})
-target_link_libraries(sim_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(sim_node ${catkin_EXPORTED_TARGETS})
+target_link_libraries(sim_node ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES})
 
 # Benchmark programs (not tests): trivial echo controller for lockstep, and the core benchmark.
 add_executable(echo_controller bench/echo_controller.cpp)
@@ -52,13 +58,17 @@ target_compile_options(solver_accuracy PRIVATE ${WARN})
 target_include_directories(solver_accuracy SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(solver_accuracy ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
-install(TARGETS echo_controller ode_reference ${PROJECT_NAME}_core sim_benchmark sim_node solver_accuracy
+install(TARGETS echo_controller ode_reference ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet sim_benchmark sim_node
+                solver_accuracy
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(PROGRAMS bench/measure_rtf.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(FILES bench/lockstep_benchmark.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)
+catkin_install_python(PROGRAMS bench/measure_rtf.py scripts/ground_truth_to_imu.py scripts/urdf_without_root_inertia.py
+                      DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES bench/lockstep_benchmark.launch bench/loop_benchmark.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)
+install(PROGRAMS bench/run_all.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -66,7 +76,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(orocos_kdl REQUIRED)
   find_package(quadruped_description REQUIRED)
   set(DESC_DIR "${quadruped_description_SOURCE_PREFIX}")
-  catkin_add_gtest(test_sim_core test/test_main.cpp test/test_model.cpp test/test_simulator.cpp test/test_terrain.cpp)
+  catkin_add_gtest(test_sim_core test/test_main.cpp test/test_model.cpp test/test_servo_model.cpp test/test_simulator.cpp
+                   test/test_terrain.cpp)
   target_compile_options(test_sim_core PRIVATE ${WARN})
   target_compile_definitions(test_sim_core PRIVATE URDF_PATH="${DESC_DIR}/urdf/quadruped.urdf"
                              STANCE_PATH="${DESC_DIR}/config/nominal_stance.yaml")

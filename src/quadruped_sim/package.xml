@@ -19,6 +19,9 @@
   <depend>geometry_msgs</depend>
   <depend>libode-dev</depend>
   <depend>nav_msgs</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>quadruped_common</depend>
   <depend>quadruped_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
@@ -40,4 +43,8 @@
   <test_depend>orocos_kdl</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>tf2_ros</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

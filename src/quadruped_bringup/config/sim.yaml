@@ -1,9 +1,11 @@
 # quadruped_sim/sim_node parameters (loaded into the node's private namespace by sim.launch).
 # Initial joint angles come from quadruped_description/config/nominal_stance.yaml (~initial/joints).
-# Units SI, angles in rad.
+# Units SI, angles in rad. sim_node requires every key below except joint_names (the values are written here
+# only); the simulator core's config structs (quadruped_sim/simulator.h) document the same meanings.
 
+# Order of /joint_states (and of the simulator's joints). Optional: without it, the URDF's order of movable joints.
 joint_names: [fr_hip_roll, fr_hip_pitch, fr_knee, fl_hip_roll, fl_hip_pitch, fl_knee,
-              br_hip_roll, br_hip_pitch, br_knee, bl_hip_roll, bl_hip_pitch, bl_knee]  # order of /joint_states
+              br_hip_roll, br_hip_pitch, br_knee, bl_hip_roll, bl_hip_pitch, bl_knee]
 
 # --- timing (DESIGN.md section 4) ---
 lockstep: true            # wait for the /joint_commands stamped like each /joint_states (only while a publisher exists)
@@ -52,9 +54,15 @@ imu:
   accel_noise_density: 2.943e-3    # [m/s^2/sqrt(Hz)] 300 ug/sqrt(Hz)
   gyro_bias_random_walk: 1.0e-5    # [rad/s^2/sqrt(Hz)] gyro bias drift
   accel_bias_random_walk: 1.0e-4   # [m/s^3/sqrt(Hz)] accelerometer bias drift
-  gyro_bias_initial_std: 0.0       # [rad/s] zero-rate offset drawn at start (uncalibrated part: up to 0.087)
-  accel_bias_initial_std: 0.0      # [m/s^2] accelerometer offset drawn at start
-  filter_delay: 0.0039             # [s] DLPF group delay (92 Hz setting)
+  # Offsets drawn at start (and reset), per axis: what calibrate_imu leaves. Its gyro bias comes from 30 s at
+  # rest, but the MPU-9250 zero-rate offset moves 0.024 deg/s per K: a few K since calibration leave about
+  # 0.1 deg/s. Its 6-pose accelerometer fit leaves about 5 mg. Uncalibrated: up to 5 deg/s (0.087 rad/s), 60 mg.
+  gyro_bias_initial_std: 0.002     # [rad/s] residual zero-rate offset (0.11 deg/s)
+  accel_bias_initial_std: 0.05     # [m/s^2] residual accelerometer offset (5 mg)
+  filter_delay: 0.0039             # [s] DLPF group delay (92 Hz setting): the samples lag the motion by this much
+  # Stamp each sample one group delay before the physics step it is published at, as mpu9250_node does
+  # (its stamp_subtract_filter_delay), rounded to whole control periods; false: stamp at the physics step.
+  stamp_subtract_filter_delay: true
   mag_field: [0.0, 3.0e-5, -3.5e-5] # [T] Earth field in world (ENU: east, north, up), mid-latitude Japan
   mag_noise_std: 6.0e-7            # [T] magnetometer white noise per sample (AK8963: 0.6 uT/LSB)
   mag_rate: 100.0                  # [Hz] AK8963 continuous mode 2; /imu/mag publishes each new sample

@@ -2,11 +2,14 @@
   <!-- The simulated robot: ODE sim_node (same topics as the real robot), robot_state_publisher, and rviz
        if asked. Runs headless by default (no display needed). All parameters: config/sim.yaml.
        With controller:=true (default) also ik_node + gait_node + attitude_node: the robot stands up and waits for /cmd_vel
-       (demo:=true drives a scripted walk; or rosrun quadruped_gait teleop_key.py in another terminal). -->
+       (demo:=true drives a scripted walk; or rosrun quadruped_gait teleop_key.py in another terminal).
+       nodelet:=true loads sim, ik, gait and the attitude filter into one nodelet manager (quadruped_manager):
+       messages pass as shared pointers, no serialisation; nodelet:=false runs them as separate processes. -->
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
   <arg name="lockstep" default="true" doc="step in lockstep with /joint_commands (while a controller publishes)"/>
   <arg name="real_time_factor" default="1.0" doc="sim speed cap in sim s per wall s; 0: as fast as possible"/>
   <arg name="config" default="$(find quadruped_bringup)/config/sim.yaml" doc="simulator parameters"/>
+  <arg name="sim_overrides" default="" doc="optional YAML of simulator parameters loaded over config"/>
   <arg name="model" default="$(find quadruped_description)/urdf/quadruped.urdf" doc="URDF file"/>
   <arg name="controller" default="true" doc="run ik_node + gait_node (stand, then walk on /cmd_vel)"/>
   <arg name="gait" default="trot" doc="gait preset of config/gait.yaml: trot, walk, pace"/>
@@ -15,32 +18,64 @@
   <arg name="imu_from_truth" default="false"
        doc="heading for the gait from the simulator's true attitude instead of the attitude filter (debugging)"/>
   <arg name="demo" default="false" doc="scripted /cmd_vel demo (forward, turn, sideways, back, stop)"/>
+  <arg name="nodelet" default="false" doc="sim, ik, gait, attitude filter as nodelets in one process (zero copy)"/>
+  <arg name="manager" default="quadruped_manager" doc="nodelet manager name (nodelet:=true)"/>
+  <arg name="tf" default="true" doc="robot_state_publisher (tf of the links; trials do not need it)"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(arg model)"/>
 
-  <node name="sim_node" pkg="quadruped_sim" type="sim_node" output="screen" required="true">
+  <node if="$(arg nodelet)" name="$(arg manager)" pkg="nodelet" type="nodelet" args="manager" output="screen"
+        required="true"/>
+  <!-- The same SimRos class in both: the nodelet steps ODE on its own thread with a private callback queue. -->
+  <node unless="$(arg nodelet)" name="sim_node" pkg="quadruped_sim" type="sim_node" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam param="initial/joints" command="load" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
+    <rosparam command="load" file="$(arg sim_overrides)" if="$(eval sim_overrides != '')"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
   </node>
-  <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher"/>
+  <node if="$(arg nodelet)" name="sim_node" pkg="nodelet" type="nodelet"
+        args="load quadruped_sim/SimNodelet $(arg manager)" output="screen" required="true">
+    <rosparam command="load" file="$(arg config)"/>
+    <rosparam param="initial/joints" command="load" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
+    <rosparam command="load" file="$(arg sim_overrides)" if="$(eval sim_overrides != '')"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+  </node>
+
+  <!-- robot_state_publisher 1.15 searches the master for tf_prefix at every publish: publish_frequency
+       (robot_state_publisher.yaml) bounds those calls. It reads a copy of the URDF whose root link has no
+       inertia, which KDL cannot hold (it warned at every start); the simulator and IK read the original. -->
+  <group if="$(arg tf)">
+    <param name="robot_description_kdl" command="rosrun quadruped_sim urdf_without_root_inertia.py $(arg model)"/>
+    <node name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
+      <remap from="robot_description" to="robot_description_kdl"/>
+      <rosparam command="load" file="$(find quadruped_bringup)/config/robot_state_publisher.yaml"/>
+    </node>
+  </group>
 
   <group if="$(arg controller)">
-    <node name="ik_node" pkg="quadruped_ik" type="ik_node" output="screen">
+    <node unless="$(arg nodelet)" name="ik_node" pkg="quadruped_ik" type="ik_node" output="screen">
+      <rosparam command="load" file="$(find quadruped_bringup)/config/ik.yaml"/>
+    </node>
+    <node if="$(arg nodelet)" name="ik_node" pkg="nodelet" type="nodelet" args="load quadruped_ik/IkNodelet $(arg manager)"
+          output="screen">
       <rosparam command="load" file="$(find quadruped_bringup)/config/ik.yaml"/>
     </node>
     <include file="$(find quadruped_gait)/launch/gait.launch">
       <arg name="config" value="$(arg gait_config)"/>
       <arg name="overrides" value="$(arg gait_overrides)"/>
       <arg name="gait" value="$(arg gait)"/>
+      <arg name="nodelet" value="$(arg nodelet)"/>
+      <arg name="manager" value="$(arg manager)"/>
     </include>
-    <node name="ground_truth_to_imu" pkg="quadruped_gait" type="ground_truth_to_imu.py" if="$(arg imu_from_truth)"/>
+    <node name="ground_truth_to_imu" pkg="quadruped_sim" type="ground_truth_to_imu.py" if="$(arg imu_from_truth)"/>
     <!-- The attitude filter on the simulated MPU-9250 (/imu/data_raw, one sample per control cycle). -->
     <include file="$(find quadruped_bringup)/launch/attitude.launch" unless="$(arg imu_from_truth)">
       <arg name="driver" value="false"/>
       <arg name="expected_rate" value="300.0"/>
+      <arg name="manager" value="$(eval manager if nodelet else '')"/>
     </include>
     <node name="demo_walk" pkg="quadruped_gait" type="demo_walk.py" output="screen" if="$(arg demo)"/>
   </group>

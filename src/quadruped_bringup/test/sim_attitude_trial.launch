@@ -1,6 +1,7 @@
 <launch>
-  <!-- Simulator trial with the attitude filter in the loop (included by the sim_*.test files):
-       sim (lockstep, fixed seed, MPU-9250 noise) + ik + gait + attitude_node on the simulated IMU. -->
+  <!-- Simulator trial with the attitude filter in the loop (included by the sim_*.test files): sim.launch
+       (lockstep as fast as possible, fixed seed, sim.yaml's calibrated MPU-9250) with ik, gait and
+       attitude_node, as nodelets in one process unless nodelet:=false. -->
   <arg name="test_name"/>
   <arg name="mode" doc="accuracy (60 s trot with turns) or fig7 (yaw torque pulse while walking straight)"/>
   <arg name="heading_correction" default="true"/>
@@ -8,30 +9,21 @@
   <arg name="torque" default="3.2" doc="fig7: yaw torque of the pulse [N m] (turns the robot about 25 deg, on and off)"/>
   <arg name="pulse_duration" default="0.3" doc="fig7: duration of the pulse [s]"/>
   <arg name="time_limit" default="900.0"/>
+  <arg name="nodelet" default="true" doc="one nodelet manager (true, faster) or separate processes (false)"/>
+  <arg name="uncalibrated" default="false"
+       doc="an uncalibrated zero-rate offset (about 1 deg/s) instead of calibrate_imu's residual"/>
 
-  <param name="use_sim_time" value="true"/>
-  <param name="robot_description" textfile="$(find quadruped_description)/urdf/quadruped.urdf"/>
-
-  <node name="sim_node" pkg="quadruped_sim" type="sim_node" output="screen" required="true">
-    <rosparam command="load" file="$(find quadruped_bringup)/config/sim.yaml"/>
-    <param name="lockstep" value="true"/>
-    <param name="real_time_factor" value="0.0"/>
-    <param name="physics/seed" value="$(arg seed)"/>
-    <!-- An uncalibrated zero-rate offset (about 1 deg/s): the filter has to learn it at the first rest. -->
-    <param name="imu/gyro_bias_initial_std" value="0.02"/>
-    <rosparam command="load" ns="initial/joints" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
-  </node>
-  <node name="ik_node" pkg="quadruped_ik" type="ik_node" output="screen">
-    <rosparam command="load" file="$(find quadruped_bringup)/config/ik.yaml"/>
-  </node>
-  <include file="$(find quadruped_gait)/launch/gait.launch">
-    <arg name="config" value="$(find quadruped_bringup)/config/gait.yaml"/>
+  <include file="$(find quadruped_bringup)/launch/sim.launch">
+    <arg name="real_time_factor" value="0.0"/>
+    <arg name="lockstep" value="true"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
+    <arg name="tf" value="false"/>
   </include>
+  <!-- Declared after the include, so these override sim.yaml and gait.yaml. -->
+  <param name="sim_node/physics/seed" value="$(arg seed)"/>
+  <!-- The filter has to learn this offset at the first rest (the test stands 4 s before walking). -->
+  <param if="$(arg uncalibrated)" name="sim_node/imu/gyro_bias_initial_std" value="0.02"/>
   <param name="gait_node/heading_correction" value="$(arg heading_correction)"/>
-  <include file="$(find quadruped_bringup)/launch/attitude.launch">
-    <arg name="driver" value="false"/>
-    <arg name="expected_rate" value="300.0"/>
-  </include>
 
   <test test-name="$(arg test_name)" pkg="quadruped_attitude" type="test_sim_attitude.py"
         time-limit="$(arg time_limit)">

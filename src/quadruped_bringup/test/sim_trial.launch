@@ -1,7 +1,7 @@
 <launch>
-  <!-- One simulator walking trial (included by the sim_*.test files): sim.launch (sim + ik + gait + the true
-       attitude relayed to /imu/data), lockstep as fast as possible with a fixed seed, and the test node that
-       commands /cmd_vel and measures /sim/ground_truth. -->
+  <!-- One simulator walking trial (included by the sim_*.test files): sim.launch (sim + ik + gait + attitude
+       filter, as nodelets in one process unless nodelet:=false), lockstep as fast as possible with a fixed seed,
+       and the test node that commands /cmd_vel and measures /sim/ground_truth. -->
   <arg name="test_name"/>
   <arg name="vx" default="0.0"/>
   <arg name="vy" default="0.0"/>
@@ -14,12 +14,15 @@
   <arg name="time_limit" default="600.0"/>
   <arg name="gait_overrides" default="" doc="optional YAML of gait parameters over gait.yaml"/>
   <arg name="sim_overrides" default="" doc="optional YAML of sim_node parameters over sim.yaml"/>
+  <arg name="nodelet" default="true" doc="one nodelet manager (true, faster) or separate processes (false)"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="0.0"/>
     <arg name="lockstep" value="true"/>
     <arg name="gait_overrides" value="$(arg gait_overrides)"/>
     <arg name="gait" value="$(arg gait)"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
+    <arg name="tf" value="false"/>
   </include>
   <!-- Declared after the include, so these override sim.yaml. -->
   <param name="sim_node/physics/seed" value="$(arg seed)"/>

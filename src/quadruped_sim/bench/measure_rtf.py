@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Benchmark helper: real-time factor of sim_node from its diagnostics (sim time vs wall time of
 arrival), over a number of wall seconds. Prints median, min and max of the per-report factor and the
-overall factor, plus missed lockstep deadlines. Usage: measure_rtf.py [seconds]"""
+overall factor, plus missed lockstep deadlines and the CPU time of the process that runs the simulator.
+Usage: measure_rtf.py [seconds [node]]; node: the ROS node whose process is timed (default /sim_node; with
+nodelets the manager, e.g. /quadruped_manager, which runs sim, gait, ik and the attitude filter)."""
 import os
 import statistics
 import sys
@@ -30,17 +32,19 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def sim_pid():
-    uri = rosgraph.Master("/measure_rtf").lookupNode("/sim_node")
+def node_pid(node):
+    uri = rosgraph.Master("/measure_rtf").lookupNode(node)
     return xmlrpc.client.ServerProxy(uri).getPid("/measure_rtf")[2]
 
 
 def main():
-    seconds = float(rospy.myargv()[1]) if len(rospy.myargv()) > 1 else 20.0
+    argv = rospy.myargv()
+    seconds = float(argv[1]) if len(argv) > 1 else 20.0
+    node = argv[2] if len(argv) > 2 else "/sim_node"
     rospy.init_node("measure_rtf")
     rospy.Subscriber("/diagnostics", DiagnosticArray, on_diag, queue_size=100)
     time.sleep(3.0)  # let everything connect
-    pid = sim_pid()
+    pid = node_pid(node)
     cpu0 = cpu_seconds(pid)
     del samples[:]
     end = time.time() + seconds
@@ -53,9 +57,9 @@ def main():
     overall = (samples[-1][1] - samples[0][1]) / (samples[-1][0] - samples[0][0])
     cpu = cpu_seconds(pid) - cpu0
     print("measure_rtf: %d reports over %.1f s wall: RTF overall %.2f, per report median %.2f min %.2f max %.2f; "
-          "missed deadlines %d; controller connected: %s; sim_node CPU %.1f s = %.2f sim s per CPU s"
+          "missed deadlines %d; controller connected: %s; %s process CPU %.1f s = %.2f sim s per CPU s"
           % (len(samples), samples[-1][0] - samples[0][0], overall, statistics.median(rtf), min(rtf), max(rtf),
-             samples[-1][2] - samples[0][2], samples[-1][3], cpu, (samples[-1][1] - samples[0][1]) / cpu))
+             samples[-1][2] - samples[0][2], samples[-1][3], node, cpu, (samples[-1][1] - samples[0][1]) / cpu))
 
 
 if __name__ == "__main__":

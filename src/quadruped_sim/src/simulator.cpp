@@ -1,6 +1,7 @@
 #include "quadruped_sim/simulator.h"
 
 #include <ode/ode.h>
+#include <quadruped_common/validate.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,8 @@
 
 namespace quadruped_sim
 {
+using quadruped_common::requirePositive;
+
 namespace
 {
 constexpr unsigned long kRobotCategory = 1u;
@@ -47,12 +50,6 @@ Eigen::Matrix3d fromOde(const dReal* r)
 Eigen::Vector3d vec(const dReal* v)
 {
   return Eigen::Vector3d(v[0], v[1], v[2]);
-}
-
-void requirePositive(double v, const char* name)
-{
-  if (!std::isfinite(v) || v <= 0.0)
-    throw std::invalid_argument(std::string(name) + " must be finite and > 0, got " + std::to_string(v));
 }
 
 double quantise(double v, double step)
@@ -107,7 +104,8 @@ Simulator::Simulator(RobotModel model, Terrain terrain, SimConfig config)
     config_(std::move(config)),
     imu_model_(config_.imu),
     loadcell_model_(config_.loadcell),
-    human_(config_.human)
+    human_(config_.human),
+    servo_(config_.servo, model_.joints(), config_.physics.control_period_ns)
 {
   initOdeOnce();
   const PhysicsConfig& p = config_.physics;
@@ -132,32 +130,11 @@ Simulator::Simulator(RobotModel model, Terrain terrain, SimConfig config)
   if (config_.initial.joints.size() != n)
     throw std::invalid_argument("initial joints: " + std::to_string(config_.initial.joints.size()) + " values for " +
                                 std::to_string(n) + " joints");
-  const ServoConfig& s = config_.servo;
-  requirePositive(s.position_gain, "servo/position_gain");
-  if (!std::isfinite(s.latency) || s.latency < 0.0 || !std::isfinite(s.back_emf_damping) ||
-      !std::isfinite(s.max_torque) || !std::isfinite(s.max_velocity) || s.position_resolution < 0 ||
-      !std::isfinite(s.velocity_resolution) || s.velocity_resolution < 0.0)
-    throw std::invalid_argument("servo: latency, damping, limits and resolutions must be finite (latency >= 0)");
-  if (s.latency * 1e9 > (kQueue - 2) * static_cast<double>(p.control_period_ns))
-    throw std::invalid_argument("servo/latency exceeds the command queue (" + std::to_string(kQueue - 2) +
-                                " control periods)");
   const InitialState& in = config_.initial;
   if (!std::isfinite(in.x + in.y + in.yaw + in.height + in.drop) || in.height <= 0.0)
     throw std::invalid_argument("initial pose must be finite with height > 0");
 
-  for (const auto& j : model_.joints())
-  {
-    kp_.push_back(s.position_gain);
-    vmax_.push_back(s.max_velocity < 0.0 ? j.velocity : s.max_velocity);
-    tmax_.push_back(s.max_torque < 0.0 ? j.effort : s.max_torque);
-    const double b = s.back_emf_damping < 0.0 ? j.damping : s.back_emf_damping;
-    cfm_.push_back(b > 0.0 ? 1.0 / b : 0.0);
-    lower_.push_back(j.lower);
-    upper_.push_back(j.upper);
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(in.joints[i]) || in.joints[i] < lower_[i] || in.joints[i] > upper_[i])
-      throw std::invalid_argument("initial joint '" + model_.joints()[i].name + "' outside its URDF limits");
+  servo_.reset(in.joints);  // checks the initial joints against the limits
   imu_frame_ = model_.frameIndex(config_.imu_frame);
   loadcell_frame_ = model_.frameIndex(config_.loadcell_frame);
   if (imu_frame_ < 0 || model_.frames()[imu_frame_].body != 0)
@@ -165,13 +142,7 @@ Simulator::Simulator(RobotModel model, Terrain terrain, SimConfig config)
   if (loadcell_frame_ < 0 || model_.frames()[loadcell_frame_].body != 0)
     throw std::invalid_argument("loadcell frame '" + config_.loadcell_frame + "' is not a frame on the root link");
 
-  target_cmd_.assign(n, 0.0);
-  vel_cmd_.assign(n, 0.0);
-  target_active_.assign(n, 0.0);
-  vel_active_.assign(n, 0.0);
   ext_torque_.assign(n, 0.0);
-  queue_pos_.assign(kQueue * n, 0.0);
-  queue_vel_.assign(kQueue * n, 0.0);
   q_true_.assign(n, 0.0);
   q_meas_.assign(n, 0.0);
   dq_meas_.assign(n, 0.0);
@@ -201,8 +172,15 @@ void Simulator::destroy()
 
 void Simulator::build()
 {
-  const PhysicsConfig& p = config_.physics;
   ode_ = std::make_unique<Ode>();
+  buildWorld();
+  buildTerrain();
+  buildRobot(initialRootPose());
+}
+
+void Simulator::buildWorld()
+{
+  const PhysicsConfig& p = config_.physics;
   Ode& o = *ode_;
   o.world = dWorldCreate();
   dWorldSetGravity(o.world, 0, 0, -p.gravity);
@@ -220,8 +198,11 @@ void Simulator::build()
   o.surface.mu = p.contact_mu;
   o.surface.soft_erp = p.contact_erp;
   o.surface.soft_cfm = p.contact_cfm;
+}
 
-  // Terrain.
+void Simulator::buildTerrain()
+{
+  Ode& o = *ode_;
   switch (terrain_.type())
   {
     case TerrainConfig::Type::kFlat:
@@ -258,8 +239,12 @@ void Simulator::build()
   }
   dGeomSetCategoryBits(o.terrain, kTerrainCategory);
   dGeomSetCollideBits(o.terrain, kRobotCategory);
+}
 
-  // Bodies at q = 0 (the hinges take their zero there), then moved to the initial configuration.
+// base_link's initial pose: at (x, y, yaw), `height` above the highest terrain point under the feet (or the
+// base), lifted further if any collision geometry would start inside the ground, then `drop` higher.
+Eigen::Isometry3d Simulator::initialRootPose() const
+{
   const InitialState& in = config_.initial;
   Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
   root.linear() = Eigen::AngleAxisd(in.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -304,7 +289,14 @@ void Simulator::build()
       root.translation().z() -= clearance;
   }
   root.translation().z() += in.drop;
+  return root;
+}
 
+// Bodies at q = 0 (the hinges take their zero there), then moved to the initial configuration.
+void Simulator::buildRobot(const Eigen::Isometry3d& root)
+{
+  Ode& o = *ode_;
+  const InitialState& in = config_.initial;
   const auto zero = model_.forwardKinematics(root, std::vector<double>(model_.joints().size(), 0.0));
   for (std::size_t i = 0; i < model_.bodies().size(); ++i)
   {
@@ -394,15 +386,8 @@ void Simulator::reset()
   rng_.seed(config_.physics.seed);
   build();
   time_ns_ = 0;
-  torque_on_ = true;
-  const std::size_t n = model_.joints().size();
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    target_cmd_[i] = target_active_[i] = config_.initial.joints[i];
-    vel_cmd_[i] = vel_active_[i] = 0.0;
-    ext_torque_[i] = 0.0;
-  }
-  queue_head_ = queue_size_ = 0;
+  servo_.reset(config_.initial.joints);
+  std::fill(ext_torque_.begin(), ext_torque_.end(), 0.0);
   wrench_force_.setZero();
   wrench_torque_.setZero();
   wrench_start_ns_ = 0;
@@ -421,66 +406,18 @@ void Simulator::reset()
 
 int Simulator::setCommand(const std::vector<double>& position, const std::vector<double>* velocity)
 {
-  const std::size_t n = model_.joints().size();
-  if (position.size() != n)
-    throw std::invalid_argument("command: " + std::to_string(position.size()) + " positions for " + std::to_string(n) +
-                                " joints");
-  const bool has_vel = velocity && !velocity->empty();
-  if (has_vel && velocity->size() != n)
-    throw std::invalid_argument("command: " + std::to_string(velocity->size()) + " velocities for " +
-                                std::to_string(n) + " joints");
-  int changed = 0;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    double q = position[i];
-    if (!std::isfinite(q))
-    {
-      ++counters_.non_finite;
-      ++changed;
-      q = target_cmd_[i];
-    }
-    else if (q < lower_[i] || q > upper_[i])
-    {
-      ++counters_.clamped;
-      ++changed;
-      q = std::clamp(q, lower_[i], upper_[i]);
-    }
-    target_cmd_[i] = q;
-    double v = has_vel ? (*velocity)[i] : 0.0;
-    if (!std::isfinite(v))
-    {
-      ++counters_.non_finite;
-      ++changed;
-      v = 0.0;
-    }
-    vel_cmd_[i] = std::clamp(v, -vmax_[i], vmax_[i]);
-  }
-  ++counters_.commands;
-  // Queue for the latency; a full queue (cannot happen with a valid latency) drops the oldest entry.
-  if (queue_size_ == kQueue)
-  {
-    queue_head_ = (queue_head_ + 1) % kQueue;
-    --queue_size_;
-    ++counters_.latency_overflow;
-  }
-  const int slot = (queue_head_ + queue_size_) % kQueue;
-  queue_time_[slot] = time_ns_ + static_cast<std::int64_t>(std::llround(config_.servo.latency * 1e9));
-  std::copy(target_cmd_.begin(), target_cmd_.end(), queue_pos_.begin() + slot * n);
-  std::copy(vel_cmd_.begin(), vel_cmd_.end(), queue_vel_.begin() + slot * n);
-  ++queue_size_;
+  const int changed = servo_.setCommand(position, velocity, time_ns_);
+  const ServoCounters& s = servo_.counters();
+  counters_.commands = s.commands;
+  counters_.clamped = s.clamped;
+  counters_.non_finite = s.non_finite;
+  counters_.latency_overflow = s.latency_overflow;
   return changed;
 }
 
 void Simulator::setTorqueEnabled(bool on)
 {
-  torque_on_ = on;
-  if (on)
-  {
-    // Like the XM430 after Torque Enable: hold where the joint is instead of jumping to an old goal.
-    for (std::size_t i = 0; i < q_true_.size(); ++i)
-      target_cmd_[i] = target_active_[i] = std::clamp(q_true_[i], lower_[i], upper_[i]);
-    queue_size_ = 0;
-  }
+  servo_.setTorqueEnabled(on, q_true_);
 }
 
 void Simulator::applyWrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque, double duration,
@@ -501,43 +438,17 @@ void Simulator::setExternalJointTorque(int joint, double torque)
   ext_torque_[joint] = torque;
 }
 
-void Simulator::servoUpdate(double /*t*/)
+void Simulator::servoUpdate()
 {
-  const std::size_t n = model_.joints().size();
-  while (queue_size_ > 0 && queue_time_[queue_head_] <= time_ns_)
-  {
-    std::copy(queue_pos_.begin() + queue_head_ * n, queue_pos_.begin() + (queue_head_ + 1) * n, target_active_.begin());
-    std::copy(queue_vel_.begin() + queue_head_ * n, queue_vel_.begin() + (queue_head_ + 1) * n, vel_active_.begin());
-    queue_head_ = (queue_head_ + 1) % kQueue;
-    --queue_size_;
-  }
-  const bool ff = config_.servo.velocity_feedforward;
-  for (std::size_t i = 0; i < n; ++i)
+  servo_.advance(time_ns_);
+  for (std::size_t i = 0; i < ode_->hinges.size(); ++i)
   {
     const dJointID h = ode_->hinges[i];
-    if (!torque_on_)
-    {
-      dJointSetHingeParam(h, dParamFMax, 0.0);
-      dJointSetHingeParam(h, dParamVel, 0.0);
-      continue;
-    }
-    // XM430 position mode as an implicit motor row: a P-law velocity target saturated at the no-load
-    // speed, reached with at most the stall torque; the row CFM (1/b) gives the DC motor's torque-speed line.
-    const double q = dJointGetHingeAngle(h);
-    double v = kp_[i] * (target_active_[i] - q) + (ff ? vel_active_[i] : 0.0);
-    v = std::clamp(v, -vmax_[i], vmax_[i]);
-    double cfm = cfm_[i];
-    // At the no-load speed the soft row would let an assisting load (gravity on the leg) push the joint
-    // a little faster; the servo's speed limit is a hard ceiling there (row made rigid at vmax).
-    const double w = dJointGetHingeAngleRate(h);
-    if (std::abs(w) >= vmax_[i] && w * v >= 0.0)
-    {
-      v = std::copysign(vmax_[i], w);
-      cfm = 0.0;
-    }
-    dJointSetHingeParam(h, dParamVel, v);
-    dJointSetHingeParam(h, dParamFMax, tmax_[i]);
-    dJointSetHingeParam(h, dParamCFM, cfm);
+    const MotorRow r = servo_.row(i, dJointGetHingeAngle(h), dJointGetHingeAngleRate(h));
+    dJointSetHingeParam(h, dParamVel, r.velocity);
+    dJointSetHingeParam(h, dParamFMax, r.max_torque);
+    if (r.max_torque > 0.0)
+      dJointSetHingeParam(h, dParamCFM, r.cfm);
   }
 }
 
@@ -552,7 +463,7 @@ void Simulator::worldStep(double dt)
 void Simulator::substep(double t, double dt)
 {
   Ode& o = *ode_;
-  servoUpdate(t);
+  servoUpdate();
   const std::size_t n = model_.joints().size();
   for (std::size_t i = 0; i < n; ++i)
   {

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""sim_node in lockstep: waits for the controller, same commands give identical /joint_states after
-every /sim/reset, services answer, bad commands are counted and do not crash it."""
+"""sim_node in lockstep: waits for the controller (each timed-out step counted as a missed deadline), same
+commands give identical /joint_states after every /sim/reset, bad commands are counted and dropped or
+partly applied as the README says, torque_enable and apply_wrench act on the robot. Everything is judged
+in sim time and from the node's own counters, never on wall-clock time."""
 import math
 import threading
 import time
@@ -9,15 +11,18 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Odometry
 from quadruped_msgs.srv import ApplyWrench, ApplyWrenchRequest
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Empty, SetBool
 
 PERIOD = 0.0033
+PERIOD_NS = 3300000
 
 
 def wait(cond, timeout):
+    """Poll cond until true; the timeout only bounds a hung test (nothing is asserted on its duration)."""
     end = time.time() + timeout
     while time.time() < end:
         if cond():
@@ -26,20 +31,27 @@ def wait(cond, timeout):
     return cond()
 
 
+def yaw(q):
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
 class SimNodeTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_sim_node")
         cls.stance = rospy.get_param("/sim_node/initial/joints")
         cls.lock = threading.Lock()
-        cls.answer = True
+        cls.mode = "sine"  # how on_state answers: sine, silent, stance, mismatch, unknown_name
         cls.nan_once = False
         cls.recording = None
         cls.last_clock = None
+        cls.truth = None
         cls.diag = None
+        cls.diag_seq = 0
         cls.pub = rospy.Publisher("/joint_commands", JointState, queue_size=10, tcp_nodelay=True)
         cls.sub = rospy.Subscriber("/joint_states", JointState, cls.on_state, queue_size=10, tcp_nodelay=True)
         cls.clock_sub = rospy.Subscriber("/clock", Clock, cls.on_clock, queue_size=10)
+        cls.truth_sub = rospy.Subscriber("/sim/ground_truth", Odometry, cls.on_truth, queue_size=10)
         cls.diag_sub = rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diag, queue_size=10)
         rospy.wait_for_service("/sim/reset", 30.0)
 
@@ -48,10 +60,15 @@ class SimNodeTest(unittest.TestCase):
         cls.last_clock = msg.clock.to_sec()
 
     @classmethod
+    def on_truth(cls, msg):
+        cls.truth = msg
+
+    @classmethod
     def on_diag(cls, msg):
         for s in msg.status:
             if "simulator" in s.name:
                 cls.diag = {kv.key: kv.value for kv in s.values}
+                cls.diag_seq += 1
 
     @classmethod
     def on_state(cls, msg):
@@ -60,17 +77,34 @@ class SimNodeTest(unittest.TestCase):
                 if msg.header.stamp.to_nsec() == 0:
                     cls.recording = []  # first state after a reset
                 cls.recording.append((msg.header.stamp.to_nsec(), tuple(msg.position)))
-        if not cls.answer:
+        mode = cls.mode
+        if mode == "silent":
             return
         t = msg.header.stamp.to_sec()
         cmd = JointState()
         cmd.header.stamp = msg.header.stamp
         cmd.name = list(msg.name)
-        cmd.position = [cls.stance[n] + 0.1 * math.sin(2 * math.pi * 2.0 * t + i) for i, n in enumerate(msg.name)]
+        if mode == "stance":
+            cmd.position = [cls.stance[n] for n in msg.name]
+        else:
+            cmd.position = [cls.stance[n] + 0.1 * math.sin(2 * math.pi * 2.0 * t + i) for i, n in enumerate(msg.name)]
         if cls.nan_once:
             cmd.position[0] = float("nan")
             cls.nan_once = False
+        if mode == "mismatch":
+            cmd.position = cmd.position[:-1]  # 12 names, 11 positions: the whole message must be dropped
+        elif mode == "unknown_name":
+            cmd.name.append("no_such_joint")  # ignored; the 12 known joints still apply
+            cmd.position.append(0.0)
         cls.pub.publish(cmd)
+
+    def diag_after(self, sim_time, timeout=60.0):
+        """The simulator's diagnostics from a report sent after this call, at or after sim_time [s] (reports are 1 s
+        apart in sim time; an older report may predate a reset)."""
+        seq = self.diag_seq
+        ok = wait(lambda: self.diag_seq > seq and float(self.diag["sim time [s]"]) >= sim_time, timeout)
+        self.assertTrue(ok, "no diagnostics after sim time %.3f: %s" % (sim_time, self.diag))
+        return dict(self.diag)
 
     def record_after_reset(self, n):
         cls = SimNodeTest  # state shared with the class-level callbacks
@@ -85,29 +119,36 @@ class SimNodeTest(unittest.TestCase):
 
     def test_1_lockstep_deterministic_after_reset(self):
         self.assertTrue(wait(lambda: self.pub.get_num_connections() > 0, 20.0))
+        missed_before = int(self.diag_after(0.0)["missed deadlines"])
         a = self.record_after_reset(300)
         b = self.record_after_reset(300)
-        # Every step answered in time: stamps exactly one control period apart, none skipped.
+        # Stamps exactly one control period apart, none skipped ...
         stamps = [s for s, _ in a]
-        self.assertEqual(stamps[0], 0)
-        self.assertEqual(stamps, [k * 3300000 for k in range(300)])
+        self.assertEqual(stamps, [k * PERIOD_NS for k in range(300)])
         self.assertEqual(a, b, "two runs after /sim/reset with the same commands differ")
+        # ... and every step answered in time: a timed-out step also advances, only the counter tells.
+        missed_after = int(self.diag_after(300 * PERIOD)["missed deadlines"])
+        self.assertEqual(missed_after, missed_before, "steps timed out although the controller answered each one")
         # And the commands were applied: the first joint follows the sine.
         first = [p[0] for _, p in a]
         self.assertGreater(max(first) - min(first), 0.05)
 
     def test_2_waits_for_a_silent_controller(self):
         self.assertTrue(wait(lambda: self.last_clock is not None, 10.0))
-        SimNodeTest.answer = False
-        time.sleep(0.2)
+        missed_before = int(self.diag_after(0.0)["missed deadlines"])
+        SimNodeTest.mode = "silent"
+        time.sleep(0.1)
         t0 = self.last_clock
         time.sleep(1.5)
-        advanced = self.last_clock - t0
-        SimNodeTest.answer = True
-        # With a 0.5 s timeout at most ~4 steps pass in 1.5 s (free-running would be hundreds).
-        self.assertLessEqual(advanced, 5 * PERIOD + 1e-9, advanced)
         t1 = self.last_clock
+        SimNodeTest.mode = "sine"
         self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 30.0), "did not resume after the controller answered")
+        missed = int(self.diag_after(self.last_clock)["missed deadlines"]) - missed_before
+        # Each unanswered step waited for the timeout, was counted, then advanced by one period.
+        silent_steps = int(round((t1 - t0) / PERIOD))
+        self.assertGreaterEqual(silent_steps, 1, "no step while the controller was silent")
+        self.assertGreaterEqual(missed, silent_steps)
+        self.assertLessEqual(missed, silent_steps + 2)
 
     def test_3_services(self):
         torque = rospy.ServiceProxy("/sim/torque_enable", SetBool)
@@ -128,6 +169,7 @@ class SimNodeTest(unittest.TestCase):
         r = wrench(req)
         self.assertFalse(r.success)
         self.assertIn("before the sim time", r.message)
+        rospy.ServiceProxy("/sim/reset", Empty)()  # drop the pulse scheduled 10 s ahead
 
     def test_4_nan_command_is_counted(self):
         SimNodeTest.nan_once = True
@@ -141,6 +183,82 @@ class SimNodeTest(unittest.TestCase):
         ok = wait(lambda: self.diag is not None and "physics" in self.diag, 30.0)
         self.assertTrue(ok, self.diag)
         self.assertEqual(self.diag["physics"], rospy.get_param("~expected_physics"))
+
+    def test_6_length_mismatch_is_dropped(self):
+        before = self.diag_after(0.0)
+        SimNodeTest.mode = "mismatch"
+        time.sleep(1.2)
+        SimNodeTest.mode = "sine"
+        t1 = self.last_clock
+        self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 30.0), "sim stopped after malformed commands")
+        after = self.diag_after(self.last_clock)
+        self.assertGreater(int(after["malformed commands"]), int(before["malformed commands"]))
+        # Dropped, not applied: it did not answer the step either, so the step timed out.
+        self.assertGreater(int(after["missed deadlines"]), int(before["missed deadlines"]))
+
+    def test_7_unknown_names_are_ignored(self):
+        before = self.diag_after(0.0)
+        t0 = self.last_clock
+        SimNodeTest.mode = "unknown_name"
+        self.assertTrue(wait(lambda: self.last_clock - t0 > 1.2, 60.0))
+        SimNodeTest.mode = "sine"
+        after = self.diag_after(self.last_clock)
+        self.assertGreater(int(after["malformed commands"]), int(before["malformed commands"]))
+        # The known joints were applied and answered their steps: no timeouts, commands counted.
+        self.assertEqual(int(after["missed deadlines"]), int(before["missed deadlines"]))
+        self.assertGreater(int(after["commands"]), int(before["commands"]))
+
+    def stand_after_reset(self, settle=1.0):
+        SimNodeTest.mode = "stance"
+        rospy.ServiceProxy("/sim/reset", Empty)()
+        self.assertTrue(wait(lambda: self.truth is not None and settle < self.truth.header.stamp.to_sec() < 5.0, 60.0))
+        return self.truth
+
+    def wait_sim(self, t, timeout=60.0):
+        self.assertTrue(wait(lambda: self.truth.header.stamp.to_sec() >= t, timeout), "sim did not reach %.2f s" % t)
+        return self.truth
+
+    def test_8_torque_enable(self):
+        torque = rospy.ServiceProxy("/sim/torque_enable", SetBool)
+        standing = self.stand_after_reset()
+        z0 = standing.pose.pose.position.z
+        self.assertTrue(torque(False).success)
+        limp = self.wait_sim(standing.header.stamp.to_sec() + 1.0)
+        # Limp servos: the trunk sinks onto the folded legs.
+        self.assertLess(limp.pose.pose.position.z, z0 - 0.03, (z0, limp.pose.pose.position.z))
+        self.assertTrue(torque(True).success)
+        # Torque on again: the servos follow the (stance) commands and the robot stands back up.
+        up = self.wait_sim(limp.header.stamp.to_sec() + 1.5)
+        self.assertGreater(up.pose.pose.position.z, z0 - 0.01, (z0, up.pose.pose.position.z))
+        SimNodeTest.mode = "sine"
+        rospy.ServiceProxy("/sim/reset", Empty)()
+
+    def test_9_apply_wrench_force_and_torque(self):
+        wrench = rospy.ServiceProxy("/sim/apply_wrench", ApplyWrench)
+        standing = self.stand_after_reset()
+        t = standing.header.stamp.to_sec() + 0.2
+        # Torque about z beyond what foot friction holds (about 4.5 N m), scheduled in sim time: the robot turns
+        # counter-clockwise (REP-103).
+        req = ApplyWrenchRequest()
+        req.wrench.torque.z = 10.0
+        req.duration = 0.3
+        req.start = rospy.Time.from_sec(t)
+        self.assertTrue(wrench(req).success)
+        before = self.wait_sim(t - 0.01)
+        after = self.wait_sim(t + 1.0)
+        turned = math.degrees(yaw(after.pose.pose.orientation) - yaw(before.pose.pose.orientation))
+        self.assertGreater(turned, 5.0)
+        # Force along world +x, beyond what friction holds (mu 1, 30 N weight): the robot slides forward.
+        req = ApplyWrenchRequest()
+        req.wrench.force.x = 60.0
+        req.duration = 0.2
+        req.start = rospy.Time.from_sec(t + 1.1)
+        self.assertTrue(wrench(req).success)
+        before = self.wait_sim(t + 1.09)
+        after = self.wait_sim(t + 1.6)
+        self.assertGreater(after.pose.pose.position.x - before.pose.pose.position.x, 0.01)
+        SimNodeTest.mode = "sine"
+        rospy.ServiceProxy("/sim/reset", Empty)()
 
 
 if __name__ == "__main__":

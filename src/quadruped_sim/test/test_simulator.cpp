@@ -213,7 +213,8 @@ TEST(Servo, TorqueAboveStallBackDrives)
   std::printf("external knee torque 2 N m: deflection %.3f rad, speed %.3f rad/s; 4 N m: %.3f rad, %.3f rad/s\n",
               below.first, below.second, above.first, above.second);
   EXPECT_LT(std::abs(below.second), 0.05);  // held (with the servo's compliance)
-  EXPECT_LT(below.first, 0.25);
+  // The README's figure: 0.147 rad under 2 N m, the real XM430 with its default position P gain 800.
+  EXPECT_NEAR(below.first, 0.147, 0.005);
   EXPECT_GT(above.first, 0.5);  // back-driven towards the limit
   EXPECT_GT(above.first, 2.0 * below.first);
 }
@@ -314,17 +315,25 @@ TEST(Imu, AtRestMeasuresGravityWithConfiguredNoise)
     mz.push_back(sim.imu().magnetic_field.z());
   }
   const MeanStd sax = meanStd(ax), say = meanStd(ay), saz = meanStd(az), sgx = meanStd(gx), sgz = meanStd(gz);
+  // White noise of density N [unit/sqrt(Hz)] sampled every dt has a per-sample standard deviation of
+  // N / sqrt(dt) (the discrete-time form of the IMU noise model, as in Kalibr's).
+  const double dt = 1e-9 * static_cast<double>(c.physics.control_period_ns);
+  const double accel_std = c.imu.accel_noise_density / std::sqrt(dt);
+  const double gyro_std = c.imu.gyro_noise_density / std::sqrt(dt);
   EXPECT_NEAR(saz.mean, 9.81, 0.05);
   EXPECT_NEAR(sax.mean, 0.0, 0.1);
   EXPECT_NEAR(say.mean, 0.0, 0.1);
   for (const MeanStd& s : {sax, say, saz})
-    EXPECT_NEAR(s.std, sim.imuAccelStd(), 0.2 * sim.imuAccelStd());
+    EXPECT_NEAR(s.std, accel_std, 0.2 * accel_std);
   for (const MeanStd& s : {sgx, sgz})
-    EXPECT_NEAR(s.std, sim.imuGyroStd(), 0.2 * sim.imuGyroStd());
+    EXPECT_NEAR(s.std, gyro_std, 0.2 * gyro_std);
+  // The covariances sim_node publishes come from the same numbers.
+  EXPECT_NEAR(sim.imuAccelStd(), accel_std, 1e-12);
+  EXPECT_NEAR(sim.imuGyroStd(), gyro_std, 1e-12);
   // Magnetometer: ENU field -3.5e-5 T up, seen in imu_link (level robot).
   EXPECT_NEAR(meanStd(mz).mean, c.imu.mag_field_world.z(), 2e-6);
   std::printf("IMU at rest: accel z %.4f m/s^2, accel std %.4f (configured %.4f), gyro std %.5f (configured %.5f)\n",
-              saz.mean, saz.std, sim.imuAccelStd(), sgz.std, sim.imuGyroStd());
+              saz.mean, saz.std, accel_std, sgz.std, gyro_std);
 }
 
 TEST(Imu, SeesRotation)

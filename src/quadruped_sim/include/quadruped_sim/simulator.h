@@ -4,8 +4,10 @@
 // (this ODE build has no thread-local storage: use it from a single thread).
 #pragma once
 
+#include "quadruped_sim/human_model.h"
 #include "quadruped_sim/robot_model.h"
 #include "quadruped_sim/sensor_models.h"
+#include "quadruped_sim/servo_model.h"
 #include "quadruped_sim/terrain.h"
 
 #include <Eigen/Geometry>
@@ -40,18 +42,6 @@ struct PhysicsConfig
   double max_correcting_vel = 1.0;           // [m/s] ODE contact max correcting velocity
   double surface_layer = 0.001;              // [m] ODE contact surface layer
   std::uint32_t seed = 1;                    // dRandSetSeed and sensor noise
-};
-
-struct ServoConfig
-{
-  double position_gain = 37.0;        // [1/s] velocity command per rad of position error
-  double back_emf_damping = -1.0;     // [N m s/rad] motor-row CFM = 1/b; < 0: URDF <dynamics damping>; 0: off
-  double max_torque = -1.0;           // [N m] < 0: URDF <limit effort>
-  double max_velocity = -1.0;         // [rad/s] < 0: URDF <limit velocity>
-  double latency = 0.0033;            // [s] from command to motor
-  int position_resolution = 4096;     // steps per turn in /joint_states (0: no quantisation)
-  double velocity_resolution = 0.0;   // [rad/s] /joint_states velocity step (0: none)
-  bool velocity_feedforward = false;  // add the commanded velocity to the servo's velocity command
 };
 
 struct InitialState
@@ -115,7 +105,7 @@ public:
   void setTorqueEnabled(bool on);
   bool torqueEnabled() const
   {
-    return torque_on_;
+    return servo_.torqueEnabled();
   }
   // Force [N] and torque [N m] (world axes) on base_link's centre of mass for `duration` seconds, from sim
   // time start_ns (at once if that is not in the future). Both ends fall on the physics substeps.
@@ -173,7 +163,11 @@ public:
   }
   const std::vector<double>& targets() const
   {
-    return target_active_;
+    return servo_.targets();
+  }
+  const ServoModel& servo() const
+  {
+    return servo_;
   }
   const ImuSample& imu() const
   {
@@ -236,9 +230,15 @@ public:
 
 private:
   struct Ode;
+  // The ODE world builder, in the order reset() calls it: world and contact surface, terrain geometry,
+  // the root pose that puts the robot at its initial height above the ground, then bodies and hinges.
   void build();
+  void buildWorld();
+  void buildTerrain();
+  Eigen::Isometry3d initialRootPose() const;
+  void buildRobot(const Eigen::Isometry3d& root);
   void destroy();
-  void servoUpdate(double t);
+  void servoUpdate();
   void substep(double t, double dt);
   void worldStep(double dt);
   void sense(double dt);
@@ -253,19 +253,10 @@ private:
   LoadCellModel loadcell_model_;
   HumanModel human_;
 
-  // Per-joint servo parameters and state.
-  std::vector<double> kp_, vmax_, tmax_, cfm_, lower_, upper_;
-  std::vector<double> target_cmd_, vel_cmd_, target_active_, vel_active_, ext_torque_;
-  // Latency queue: fixed ring of pending commands (no allocation per step).
-  static constexpr int kQueue = 64;
-  std::vector<double> queue_pos_, queue_vel_;
-  std::array<std::int64_t, kQueue> queue_time_{};
-  int queue_head_ = 0;
-  int queue_size_ = 0;
-
+  ServoModel servo_;
+  std::vector<double> ext_torque_;
   std::vector<double> q_true_, q_meas_, dq_meas_, effort_;
   std::int64_t time_ns_ = 0;
-  bool torque_on_ = true;
   Eigen::Vector3d wrench_force_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d wrench_torque_ = Eigen::Vector3d::Zero();
   std::int64_t wrench_start_ns_ = 0;

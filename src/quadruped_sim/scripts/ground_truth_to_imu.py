@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Relay the simulator's true attitude (/sim/ground_truth, frame world) to /imu/data.
 
-Stands in for the attitude filter in simulator tests and demos until quadruped_attitude runs there:
+Stands in for the attitude filter when debugging the gait in the simulator (sim.launch imu_from_truth:=true):
 orientation only (covariance small), angular velocity from the true twist, no linear acceleration.
 """
 import rospy
