@@ -29,9 +29,4 @@ if(CATKIN_ENABLE_TESTING)
   foreach(trial attitude_accuracy fig7_correction_off fig7_correction_on)
     add_rostest(test/sim_${trial}.test)
   endforeach()
-  # The trials above run sim, ik, gait and attitude as nodelets in one process; these run the same loop
-  # as separate processes (sim.launch nodelet:=false).
-  foreach(trial forward_010 turn_left_05 fig7_correction_on)
-    add_rostest(test/sim_${trial}_processes.test)
-  endforeach()
 endif()

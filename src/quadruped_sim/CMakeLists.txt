@@ -30,7 +30,7 @@ target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${ODE_LIBRARIES}
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
 # ROS wrapper (one class, SimRos) as a nodelet library; sim_node is a 5-line main around the same class.
-add_library(${PROJECT_NAME}_nodelet src/sim_ros.cpp src/sim_nodelet.cpp)
+add_library(${PROJECT_NAME}_nodelet src/sim_nodelet.cpp src/sim_ros.cpp)
 target_compile_options(${PROJECT_NAME}_nodelet PRIVATE ${WARN})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
@@ -64,11 +64,12 @@ install(TARGETS echo_controller ode_reference ${PROJECT_NAME}_core ${PROJECT_NAM
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-catkin_install_python(PROGRAMS bench/measure_rtf.py scripts/ground_truth_to_imu.py scripts/urdf_without_root_inertia.py
+catkin_install_python(PROGRAMS bench/measure_rtf.py bench/walk_command.py scripts/ground_truth_to_imu.py
+                      scripts/urdf_without_root_inertia.py
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES bench/lockstep_benchmark.launch bench/loop_benchmark.launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)
-install(PROGRAMS bench/run_all.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/bench)
+install(PROGRAMS bench/run_all.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -21,12 +21,13 @@
   <arg name="nodelet" default="false" doc="sim, ik, gait, attitude filter as nodelets in one process (zero copy)"/>
   <arg name="manager" default="quadruped_manager" doc="nodelet manager name (nodelet:=true)"/>
   <arg name="tf" default="true" doc="robot_state_publisher (tf of the links; trials do not need it)"/>
+  <arg name="manager_prefix" default="" doc="launch-prefix of the nodelet manager (trials: nice, see sim_trial.launch)"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(arg model)"/>
 
   <node if="$(arg nodelet)" name="$(arg manager)" pkg="nodelet" type="nodelet" args="manager" output="screen"
-        required="true"/>
+        required="true" launch-prefix="$(arg manager_prefix)"/>
   <!-- The same SimRos class in both: the nodelet steps ODE on its own thread with a private callback queue. -->
   <node unless="$(arg nodelet)" name="sim_node" pkg="quadruped_sim" type="sim_node" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>

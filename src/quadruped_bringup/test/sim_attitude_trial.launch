@@ -1,7 +1,7 @@
 <launch>
   <!-- Simulator trial with the attitude filter in the loop (included by the sim_*.test files): sim.launch
        (lockstep as fast as possible, fixed seed, sim.yaml's calibrated MPU-9250) with ik, gait and
-       attitude_node, as nodelets in one process unless nodelet:=false. -->
+       attitude_node; separate processes, or nodelets with nodelet:=true. -->
   <arg name="test_name"/>
   <arg name="mode" doc="accuracy (60 s trot with turns) or fig7 (yaw torque pulse while walking straight)"/>
   <arg name="heading_correction" default="true"/>
@@ -9,7 +9,10 @@
   <arg name="torque" default="3.2" doc="fig7: yaw torque of the pulse [N m] (turns the robot about 25 deg, on and off)"/>
   <arg name="pulse_duration" default="0.3" doc="fig7: duration of the pulse [s]"/>
   <arg name="time_limit" default="900.0"/>
-  <arg name="nodelet" default="true" doc="one nodelet manager (true, faster) or separate processes (false)"/>
+  <!-- Separate processes by default: with nodelets the loop outruns the Python test node, whose sim-time
+       sleeps and /sim/ground_truth window then disagree (measured windows of 4.6-11 s for 6 s of command);
+       nodelet:=true once the drivers follow a stamped command schedule in lockstep. -->
+  <arg name="nodelet" default="false" doc="sim, ik, gait, attitude as nodelets in one process (true) or processes"/>
   <arg name="uncalibrated" default="false"
        doc="an uncalibrated zero-rate offset (about 1 deg/s) instead of calibrate_imu's residual"/>
 

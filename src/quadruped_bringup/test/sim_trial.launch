@@ -1,6 +1,6 @@
 <launch>
   <!-- One simulator walking trial (included by the sim_*.test files): sim.launch (sim + ik + gait + attitude
-       filter, as nodelets in one process unless nodelet:=false), lockstep as fast as possible with a fixed seed,
+       filter; separate processes, or nodelets with nodelet:=true), lockstep as fast as possible with a fixed seed,
        and the test node that commands /cmd_vel and measures /sim/ground_truth. -->
   <arg name="test_name"/>
   <arg name="vx" default="0.0"/>
@@ -14,7 +14,10 @@
   <arg name="time_limit" default="600.0"/>
   <arg name="gait_overrides" default="" doc="optional YAML of gait parameters over gait.yaml"/>
   <arg name="sim_overrides" default="" doc="optional YAML of sim_node parameters over sim.yaml"/>
-  <arg name="nodelet" default="true" doc="one nodelet manager (true, faster) or separate processes (false)"/>
+  <!-- Separate processes by default: with nodelets the loop outruns the Python test node, whose sim-time
+       sleeps and /sim/ground_truth window then disagree (measured windows of 4.6-11 s for 6 s of command);
+       nodelet:=true once the drivers follow a stamped command schedule in lockstep. -->
+  <arg name="nodelet" default="false" doc="sim, ik, gait, attitude as nodelets in one process (true) or processes"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="0.0"/>

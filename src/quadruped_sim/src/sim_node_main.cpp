@@ -7,7 +7,9 @@ int main(int argc, char** argv)
   try
   {
     quadruped_sim::SimRos node(ros::NodeHandle(), ros::NodeHandle("~"), ros::getGlobalCallbackQueue());
-    node.run([] { return ros::ok(); });
+    node.run([] {
+      return ros::ok();
+    });
   }
   catch (const std::exception& e)
   {

@@ -47,7 +47,9 @@ private:
         started.set_exception(std::current_exception());
         return;
       }
-      sim->run([this] { return !stop_ && ros::ok(); });
+      sim->run([this] {
+        return !stop_ && ros::ok();
+      });
     });
     try
     {

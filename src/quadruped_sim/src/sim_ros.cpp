@@ -47,10 +47,10 @@ Eigen::Vector3d vector3(const ros::NodeHandle& pnh, const std::string& name)
 }
 
 // Every key sim.yaml has (and the launch files set): anything else is a typo and gets a warning.
-const std::vector<std::string> kKnownParams = {
-    "joint_names",   "lockstep", "lockstep_timeout", "real_time_factor", "world_frame", "base_frame", "physics/",
-    "contact/",      "servo/",   "imu/",             "loadcell/",        "human/",      "terrain/",   "initial/",
-    "fall_tilt"};
+const std::vector<std::string> kKnownParams = {"joint_names", "lockstep",   "lockstep_timeout", "real_time_factor",
+                                               "world_frame", "base_frame", "physics/",         "contact/",
+                                               "servo/",      "imu/",       "loadcell/",        "human/",
+                                               "terrain/",    "initial/",   "fall_tilt"};
 }  // namespace
 
 SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queue)
@@ -72,7 +72,7 @@ SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queu
   const PhysicsConfig& p = c.physics;
   std::ostringstream physics;
   physics << (p.solver == PhysicsConfig::Solver::kDirect ? "direct solver"
-                                                          : "quickstep " + std::to_string(p.iterations) + " iterations")
+                                                         : "quickstep " + std::to_string(p.iterations) + " iterations")
           << ", " << p.substeps << " substeps of " << 1e-6 * static_cast<double>(p.control_period_ns / p.substeps)
           << " ms";
   physics_summary_ = physics.str();
@@ -391,8 +391,7 @@ void SimRos::pace()
 void SimRos::onCommand(const sensor_msgs::JointState::ConstPtr& msg)
 {
   const std::size_t n = sim_->jointCount();
-  if (msg->position.size() != msg->name.size() ||
-      (!msg->velocity.empty() && msg->velocity.size() != msg->name.size()))
+  if (msg->position.size() != msg->name.size() || (!msg->velocity.empty() && msg->velocity.size() != msg->name.size()))
   {
     ++bad_commands_;
     ROS_WARN_THROTTLE(5.0, "joint_commands: name[], position[] (and velocity[] if given) differ in length: ignored");

@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
-"""sim.launch demo:=true imu_from_truth:=true: the scripted demo drives the robot (it walks forward after
-standing), and /imu/data is the simulator's true attitude relayed by ground_truth_to_imu (same stamp, same
+"""sim.launch demo:=true imu_from_truth:=true: the scripted demo drives the robot (it ends far from where it
+started), and /imu/data is the simulator's true attitude relayed by ground_truth_to_imu (same stamp, same
 orientation as /sim/ground_truth). Judged in sim time."""
+import math
 import threading
 import time
 import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Imu
 
@@ -21,11 +21,8 @@ class SimLaunchDemoTest(unittest.TestCase):
         cls.truth = {}  # stamp ns -> Odometry
         cls.last_truth = None
         cls.imu = []
-        cls.max_vx = 0.0
-        cls.forward_start = None
         rospy.Subscriber("/sim/ground_truth", Odometry, cls.on_truth, queue_size=100)
         rospy.Subscriber("/imu/data", Imu, cls.on_imu, queue_size=100)
-        rospy.Subscriber("/cmd_vel", Twist, cls.on_cmd, queue_size=10)
 
     @classmethod
     def on_truth(cls, msg):
@@ -38,12 +35,6 @@ class SimLaunchDemoTest(unittest.TestCase):
         with cls.lock:
             cls.imu.append(msg)
 
-    @classmethod
-    def on_cmd(cls, msg):
-        if msg.linear.x > 0.1 and cls.forward_start is None and cls.last_truth is not None:
-            cls.forward_start = cls.last_truth  # the demo's forward leg begins
-        cls.max_vx = max(cls.max_vx, msg.linear.x)
-
     def wait_sim(self, t):
         end = time.time() + 300.0  # bounds a hung launch only
         while time.time() < end and (self.last_truth is None or self.last_truth.header.stamp.to_sec() < t):
@@ -53,14 +44,13 @@ class SimLaunchDemoTest(unittest.TestCase):
         return self.last_truth
 
     def test_demo_walks_and_imu_is_the_truth(self):
-        # demo_walk: 3 s standing, then 6 s at 0.15 m/s forward.
-        self.wait_sim(4.0)
-        start = self.forward_start
-        self.assertIsNotNone(start, "demo_walk sent no forward command")
-        end = self.wait_sim(start.header.stamp.to_sec() + 5.0)
-        self.assertGreaterEqual(self.max_vx, 0.15 - 1e-9)
-        walked = end.pose.pose.position.x - start.pose.pose.position.x
-        self.assertGreater(walked, 0.3, "walked %.3f m forward during the demo's forward leg" % walked)
+        # demo_walk's script lasts 28 s of sim time (at full speed, before this node may even subscribe): then
+        # the robot stands away from where it started (0.9 m forward, a left turn, sideways, back, a right turn end
+        # about 0.2 m from the start; without the demo it stays within a few mm).
+        end = self.wait_sim(35.0)
+        moved = math.hypot(end.pose.pose.position.x, end.pose.pose.position.y)
+        self.assertGreater(moved, 0.1, "the demo moved the robot only %.3f m" % moved)
+        self.assertGreater(end.pose.pose.position.z, 0.1, "the robot is not standing after the demo")
         with self.lock:
             pairs = [(m, self.truth.get(m.header.stamp.to_nsec())) for m in self.imu]
         pairs = [(m, t) for m, t in pairs if t is not None]
