@@ -11,6 +11,7 @@ joint_names: [fr_hip_roll, fr_hip_pitch, fr_knee, fl_hip_roll, fl_hip_pitch, fl_
 lockstep: true            # wait for the /joint_commands stamped like each /joint_states (only while a publisher exists)
 lockstep_timeout: 0.5     # [s, wall clock] give up waiting for a command (counted as a missed deadline)
 real_time_factor: 1.0     # sim seconds per wall second, upper bound in both modes; <= 0: as fast as possible
+ground_truth_rate: 0.0    # [Hz, sim time] /sim/ground_truth rate, on whole control steps; 0: every step (303 Hz)
 world_frame: world        # frame_id of /sim/ground_truth
 base_frame: base_link     # child_frame_id of /sim/ground_truth
 

@@ -29,6 +29,9 @@
   </include>
   <!-- Declared after the include, so these override sim.yaml. -->
   <param name="sim_node/physics/seed" value="$(arg seed)"/>
+  <!-- The Python test node falls behind 303 Hz of ground truth on a loaded machine, and the socket then
+       holds seconds of stale samples (measured: a 1.2 s window for 6 s of command): 101 Hz is enough. -->
+  <param name="sim_node/ground_truth_rate" value="101.0"/>
   <group if="$(eval terrain == 'rough')">
     <param name="sim_node/terrain/type" value="csv"/>
     <param name="sim_node/terrain/csv_file" value="$(find quadruped_bringup)/test/data/rough_slope.csv"/>

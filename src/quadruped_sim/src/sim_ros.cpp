@@ -47,10 +47,11 @@ Eigen::Vector3d vector3(const ros::NodeHandle& pnh, const std::string& name)
 }
 
 // Every key sim.yaml has (and the launch files set): anything else is a typo and gets a warning.
-const std::vector<std::string> kKnownParams = {"joint_names", "lockstep",   "lockstep_timeout", "real_time_factor",
-                                               "world_frame", "base_frame", "physics/",         "contact/",
-                                               "servo/",      "imu/",       "loadcell/",        "human/",
-                                               "terrain/",    "initial/",   "fall_tilt"};
+const std::vector<std::string> kKnownParams = {
+    "joint_names", "lockstep",   "lockstep_timeout", "real_time_factor", "ground_truth_rate",
+    "world_frame", "base_frame", "physics/",         "contact/",         "servo/",
+    "imu/",        "loadcell/",  "human/",           "terrain/",         "initial/",
+    "fall_tilt"};
 }  // namespace
 
 SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queue)
@@ -85,6 +86,12 @@ SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queu
     throw std::invalid_argument("~lockstep_timeout must be > 0 [s]");
   if (!std::isfinite(rtf_))
     throw std::invalid_argument("~real_time_factor must be finite (<= 0: as fast as possible)");
+  double truth_rate = 0.0;
+  req(pnh_, "ground_truth_rate", truth_rate);
+  if (!std::isfinite(truth_rate) || truth_rate < 0.0)
+    throw std::invalid_argument("~ground_truth_rate must be >= 0 [Hz] (0: every control step)");
+  const double step_s = 1e-9 * static_cast<double>(p.control_period_ns);
+  truth_every_ = truth_rate > 0.0 ? std::max<std::int64_t>(1, std::llround(1.0 / (truth_rate * step_s))) : 1;
   req(pnh_, "world_frame", world_frame_);
   req(pnh_, "base_frame", base_frame_);
   req(pnh_, "imu/stamp_subtract_filter_delay", imu_stamp_subtract_delay_);
@@ -305,6 +312,8 @@ void SimRos::publish(const ros::Time& stamp)
     force_pub_.publish(force);
   }
 
+  if ((sim_->timeNs() / sim_->config().physics.control_period_ns) % truth_every_ != 0)
+    return;
   const GroundTruth& g = sim_->groundTruth();
   nav_msgs::OdometryPtr truth(new nav_msgs::Odometry);
   truth->header.stamp = stamp;

@@ -58,6 +58,7 @@ private:
   double lockstep_timeout_ = 0.0;  // [s, wall]
   double rtf_ = 0.0;
   bool imu_stamp_subtract_delay_ = true;
+  std::int64_t truth_every_ = 1;    // publish /sim/ground_truth every this many control steps
   ros::Duration imu_stamp_offset_;  // subtracted from t_k for /imu/data_raw and /imu/mag
   std::string world_frame_, base_frame_;
   std::string physics_summary_;  // solver and step, for the diagnostics
