@@ -1,7 +1,7 @@
 <launch>
-  <!-- One simulator walking trial (included by the sim_*.test files): sim.launch (sim + ik + gait + the true
-       attitude relayed to /imu/data), lockstep as fast as possible with a fixed seed, and the test node that
-       commands /cmd_vel and measures /sim/ground_truth. -->
+  <!-- One simulator walking trial (included by the sim_*.test files): sim.launch (sim + ik + gait + attitude
+       filter; separate processes, or nodelets with nodelet:=true), lockstep as fast as possible with a fixed seed,
+       and the test node that commands /cmd_vel and measures /sim/ground_truth. -->
   <arg name="test_name"/>
   <arg name="vx" default="0.0"/>
   <arg name="vy" default="0.0"/>
@@ -14,15 +14,24 @@
   <arg name="time_limit" default="600.0"/>
   <arg name="gait_overrides" default="" doc="optional YAML of gait parameters over gait.yaml"/>
   <arg name="sim_overrides" default="" doc="optional YAML of sim_node parameters over sim.yaml"/>
+  <!-- Separate processes by default: with nodelets the loop outruns the Python test node, whose sim-time
+       sleeps and /sim/ground_truth window then disagree (measured windows of 4.6-11 s for 6 s of command);
+       nodelet:=true once the drivers follow a stamped command schedule in lockstep. -->
+  <arg name="nodelet" default="false" doc="sim, ik, gait, attitude as nodelets in one process (true) or processes"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="0.0"/>
     <arg name="lockstep" value="true"/>
     <arg name="gait_overrides" value="$(arg gait_overrides)"/>
     <arg name="gait" value="$(arg gait)"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
+    <arg name="tf" value="false"/>
   </include>
   <!-- Declared after the include, so these override sim.yaml. -->
   <param name="sim_node/physics/seed" value="$(arg seed)"/>
+  <!-- The Python test node falls behind 303 Hz of ground truth on a loaded machine, and the socket then
+       holds seconds of stale samples (measured: a 1.2 s window for 6 s of command): 101 Hz is enough. -->
+  <param name="sim_node/ground_truth_rate" value="101.0"/>
   <group if="$(eval terrain == 'rough')">
     <param name="sim_node/terrain/type" value="csv"/>
     <param name="sim_node/terrain/csv_file" value="$(find quadruped_bringup)/test/data/rough_slope.csv"/>
