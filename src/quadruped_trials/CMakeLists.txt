@@ -1,0 +1,22 @@
+cmake_minimum_required(VERSION 3.10)
+project(quadruped_trials)
+
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+
+catkin_install_python(PROGRAMS scripts/analyze_trial scripts/sweep scripts/run_trial scripts/trial_driver
+                      scripts/record_metadata scripts/replay_attitude scripts/trial_paths
+                      DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch rviz specs DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # analyze_trial on synthetic bags: metrics formulas, a bag lacking topics, truncated, empty, corrupt (no sim).
+  add_rostest(test/analyze_synthetic.test)
+  # A simulated trial recorded by record.launch, analysed (mean speed against the live ground truth), and its
+  # /imu/data_raw replayed twice through attitude_node (identical, and against the live /imu/data).
+  add_rostest(test/record_analyze_replay.test)
+  # A sweep of 4 short trials on a LocalCluster of 2 workers against the same trials run alone.
+  add_rostest(test/sweep_local.test)
+endif()

@@ -1,0 +1,5 @@
+# Installs the quadruped_trials Python package (catkin_python_setup).
+from catkin_pkg.python_setup import generate_distutils_setup
+from setuptools import setup
+
+setup(**generate_distutils_setup(packages=["quadruped_trials"], package_dir={"": "src"}))

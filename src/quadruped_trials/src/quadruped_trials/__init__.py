@@ -1,0 +1,1 @@
+"""Trials of the quadruped: bag analysis, attitude replay, trial runner and sweeps."""

@@ -1,0 +1,149 @@
+"""Re-run the attitude filter (quadruped_attitude's attitude_node, the real node) over a bag's /imu/data_raw.
+
+The replay has its own master (free port, temporary ROS_HOME) and its own attitude_node with the trial's
+parameters (the bag's /attitude_node/* if it has them, else bringup's attitude.yaml). Samples are published in
+the bag's order with flow control: at most WINDOW samples ahead of the last /imu/data received (the node's
+queue holds 1000), so none is dropped however loaded the machine is, and the output depends only on the
+input: two replays are identical. The filter's output carries its input's stamp, which pairs it with the bag's
+live /imu/data."""
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+import threading
+import time
+
+import numpy as np
+import yaml
+
+from . import bagdata, metrics, trial
+
+WINDOW = 200  # samples in flight at most (attitude_node's subscriber queue is 1000)
+
+
+def _attitude_params(bag_params):
+    if isinstance(bag_params, dict) and isinstance(bag_params.get("attitude_node"), dict):
+        return bag_params["attitude_node"], "bag"
+    import rospkg
+    path = os.path.join(rospkg.RosPack().get_path("quadruped_bringup"), "config", "attitude.yaml")
+    with open(path) as f:
+        return yaml.safe_load(f), path
+
+
+def _wait_master(uri, timeout=30.0):
+    import xmlrpc.client
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        try:
+            xmlrpc.client.ServerProxy(uri).getPid("/replay")
+            return True
+        except OSError:
+            time.sleep(0.1)
+    return False
+
+
+def replay(bag_path, params=None, timeout=300.0):
+    """Run the filter over the bag's /imu/data_raw; returns {'stamp_ns', 'q', 'inputs', 'source'}.
+    `params`: the trial's parameter dict (for /attitude_node), or None to read them from the bag."""
+    from rosbag import Bag
+    if params is None:
+        from . import analysis
+        data = bagdata.read_trial(bag_path)
+        params, _ = analysis.load_params(data, bag_path)
+    att, source = _attitude_params(params)
+    bag = bagdata.open_bag(bag_path)
+    bag.close()
+    home = tempfile.mkdtemp(prefix="replay_attitude_")
+    port = trial.free_port()
+    uri = "http://localhost:%d" % port
+    env = dict(os.environ, ROS_MASTER_URI=uri, ROS_HOME=home, ROS_LOG_DIR=os.path.join(home, "log"))
+    procs = []
+    log = open(os.path.join(home, "replay.log"), "w")
+    try:
+        procs.append(subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=log,
+                                      stderr=subprocess.STDOUT, start_new_session=True))
+        if not _wait_master(uri):
+            raise RuntimeError("replay: the master on port %d did not start" % port)
+        import xmlrpc.client
+        master = xmlrpc.client.ServerProxy(uri)
+        master.setParam("/replay", "/attitude_node", att)
+        master.setParam("/replay", "/use_sim_time", False)
+        procs.append(subprocess.Popen(["rosrun", "quadruped_attitude", "attitude_node", "__name:=attitude_node"],
+                                      env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True))
+        os.environ["ROS_MASTER_URI"] = uri  # this process's own node joins the replay's master
+        import rospy
+        from sensor_msgs.msg import Imu
+        rospy.init_node("replay", anonymous=True, disable_signals=True)
+        lock = threading.Lock()
+        out_ns, out_q = [], []
+        done = {"last": -1}
+        index = {}
+
+        def on_out(m):
+            ns = m.header.stamp.to_nsec()
+            with lock:
+                out_ns.append(ns)
+                out_q.append((m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w))
+                done["last"] = max(done["last"], index.get(ns, -1))
+
+        sub = rospy.Subscriber("/imu/data", Imu, on_out, queue_size=10000, tcp_nodelay=True)
+        pub = rospy.Publisher("/imu/data_raw", Imu, queue_size=10000, tcp_nodelay=True)
+        end = time.monotonic() + 30.0
+        while (pub.get_num_connections() < 1 or sub.get_num_connections() < 1) and time.monotonic() < end:
+            time.sleep(0.05)
+        if pub.get_num_connections() < 1:
+            raise RuntimeError("replay: attitude_node did not subscribe to /imu/data_raw (log %s)" % log.name)
+        inputs = 0
+        deadline = time.monotonic() + timeout
+        with Bag(bag_path) as b:
+            for i, (_, msg, _) in enumerate(b.read_messages(topics=["/imu/data_raw"])):
+                index[msg.header.stamp.to_nsec()] = i
+                stall = time.monotonic() + 2.0
+                while i - done["last"] > WINDOW and time.monotonic() < stall:
+                    time.sleep(0.001)
+                pub.publish(msg)
+                inputs += 1
+                if time.monotonic() > deadline:
+                    raise RuntimeError("replay: wall-clock limit of %.0f s reached" % timeout)
+        # Wait for the last outputs (the filter answers every sample after its start window).
+        idle_end = time.monotonic() + 2.0
+        n = -1
+        while time.monotonic() < idle_end:
+            with lock:
+                if len(out_ns) != n:
+                    n = len(out_ns)
+                    idle_end = time.monotonic() + 1.0
+                if done["last"] >= inputs - 1:
+                    break
+            time.sleep(0.02)
+        rospy.signal_shutdown("replay done")
+        with lock:
+            return {"stamp_ns": np.array(out_ns, dtype=np.int64), "q": np.array(out_q), "inputs": inputs,
+                    "source": source}
+    finally:
+        for p in reversed(procs):
+            try:
+                os.killpg(p.pid, signal.SIGINT)
+                p.wait(timeout=10)
+            except (ProcessLookupError, subprocess.TimeoutExpired):
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+        log.close()
+        shutil.rmtree(home, ignore_errors=True)
+
+
+def compare(replayed, live_ns, live_q):
+    """Replayed orientations against the bag's live /imu/data, paired by stamp: RMS and max of the rotation
+    angle between the two [rad], and how many pairs."""
+    live = {int(ns): i for i, ns in enumerate(live_ns)}
+    pairs = [(i, live[int(ns)]) for i, ns in enumerate(replayed["stamp_ns"]) if int(ns) in live]
+    if not pairs:
+        return None
+    a = np.array([p[0] for p in pairs])
+    b = np.array([p[1] for p in pairs])
+    ang = metrics.quaternion_angle(replayed["q"][a], np.asarray(live_q)[b])
+    return {"pairs": len(pairs), "rms": metrics.rms(ang), "max": float(np.max(ang)),
+            "first_stamp_ns": int(replayed["stamp_ns"][a[0]])}

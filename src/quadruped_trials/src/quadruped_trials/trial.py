@@ -1,0 +1,143 @@
+"""One simulated trial in its own ROS master (own port, own ROS_HOME), with a wall-clock limit that the
+trial enforces itself by killing its own process group. Used by run_trial, sweep and the tests."""
+import hashlib
+import json
+import os
+import signal
+import socket
+import subprocess
+import time
+
+import yaml
+
+from . import metadata
+
+# Keys of a trial's parameters that are not ROS parameters.
+SPECIAL = ("profile", "settle", "stand_time", "gait", "cmd_topic")
+
+
+def free_port():
+    """A TCP port free right now (the master binds it a moment later; a clash is retried by run())."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def nest(flat):
+    """{'gait_node/period': 0.4} -> {'gait_node': {'period': 0.4}} (rosparam load of the overrides)."""
+    out = {}
+    for key, value in flat.items():
+        parts = [p for p in key.strip("/").split("/") if p]
+        d = out
+        for p in parts[:-1]:
+            d = d.setdefault(p, {})
+            if not isinstance(d, dict):
+                raise ValueError("parameter %s is below a non-dictionary value" % key)
+        d[parts[-1]] = value
+    return out
+
+
+def trial_key(params, revision):
+    """Hash of a trial's parameters and the code's git revision (a sweep's resume key)."""
+    blob = json.dumps({"params": params, "git": revision}, sort_keys=True, default=str)
+    return hashlib.sha1(blob.encode()).hexdigest()[:16]
+
+
+def _kill_group(proc, grace=10.0):
+    """SIGINT the trial's process group (roslaunch shuts its nodes down and closes the bag), then SIGTERM,
+    then SIGKILL whatever is left."""
+    for sig, wait in ((signal.SIGINT, grace), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=wait)
+        except subprocess.TimeoutExpired:
+            continue
+        # roslaunch is gone; its children may linger in the group a moment.
+        time.sleep(0.2)
+        try:
+            os.killpg(proc.pid, 0)
+        except ProcessLookupError:
+            return
+
+
+def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=False, retries=1):
+    """Run one trial. params: {'profile': [[dur, vx, vy, wz], ...], 'settle': s, 'gait': preset,
+    '<node>/<param path>': value, ...}. Returns the row: status (ok | failed | timeout), wall time, log,
+    bag, the live measurement, and the bag's metrics (analyze_trial's)."""
+    os.makedirs(out_dir, exist_ok=True)
+    out_dir = os.path.abspath(out_dir)
+    ros_params = {k: v for k, v in params.items() if k not in SPECIAL}
+    overrides = os.path.join(out_dir, "overrides.yaml")
+    with open(overrides, "w") as f:
+        yaml.safe_dump(nest(ros_params), f, default_flow_style=False)
+    prefix = os.path.join(out_dir, "trial")
+    result_file = os.path.join(out_dir, "live.json")
+    log_path = os.path.join(out_dir, "launch.log")
+    row = {"params": params, "out_dir": out_dir, "log": log_path, "bag": prefix + ".bag" if record else None}
+    for attempt in range(retries + 1):
+        for stale in (result_file, prefix + ".bag", prefix + ".bag.active"):
+            if os.path.exists(stale):
+                os.remove(stale)
+        port = free_port()
+        env = dict(os.environ)
+        env["ROS_MASTER_URI"] = "http://localhost:%d" % port
+        env["ROS_HOME"] = os.path.join(out_dir, "ros_home")
+        env["ROS_LOG_DIR"] = os.path.join(env["ROS_HOME"], "log")
+        os.makedirs(env["ROS_LOG_DIR"], exist_ok=True)
+        cmd = ["roslaunch", "-p", str(port), "quadruped_trials", "trial.launch", "prefix:=" + prefix,
+               "record:=" + ("true" if record else "false"), "overrides:=" + overrides,
+               "profile:=" + json.dumps(params.get("profile", [[4.0, 0.15, 0.0, 0.0]])),
+               "settle:=%s" % params.get("settle", 1.0), "stand_time:=%s" % params.get("stand_time", 1.0),
+               "gait:=%s" % params.get("gait", "trot"), "cmd_topic:=%s" % params.get("cmd_topic", "cmd_vel"),
+               "result_file:=" + result_file]
+        row["command"] = " ".join(cmd)
+        start = time.monotonic()
+        with open(log_path, "w") as log:
+            proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
+                                    start_new_session=True)
+            try:
+                rc = proc.wait(timeout=time_limit)
+                status = "ok" if rc == 0 else "failed"
+            except subprocess.TimeoutExpired:
+                rc, status = None, "timeout"
+            _kill_group(proc)
+        row.update({"status": status, "returncode": rc, "wall_time": time.monotonic() - start, "port": port,
+                    "attempt": attempt})
+        with open(log_path) as f:
+            text = f.read()
+        if status == "failed" and "Address already in use" in text and attempt < retries:
+            continue  # the port was taken between free_port() and the master's bind
+        break
+    live = None
+    if os.path.exists(result_file):
+        with open(result_file) as f:
+            live = json.load(f)
+    row["live"] = live
+    if status == "ok" and (live is None or live.get("status") != "ok"):
+        row["status"] = "failed"
+        row["error"] = (live or {}).get("error", "the trial driver wrote no result")
+    if status == "timeout":
+        row["error"] = "wall-clock limit of %.0f s reached: process group killed" % time_limit
+    elif row["status"] == "failed" and "error" not in row:
+        row["error"] = "roslaunch exited with %s (see %s)" % (rc, log_path)
+    row["metrics"] = None
+    if record and analyze and os.path.exists(prefix + ".bag"):
+        from . import analysis
+        from .bagdata import BagError
+        try:
+            a = analysis.analyze(prefix + ".bag", os.path.join(out_dir, "analysis"), plots=plots)
+            row["metrics"] = a["metrics"]
+            row["unavailable"] = sorted(a["unavailable"])
+        except BagError as e:
+            row["status"] = "failed"
+            row["error"] = "analysis: %s" % e
+    elif record and analyze and row["status"] == "ok":
+        row["status"] = "failed"
+        row["error"] = "no bag was written (see %s)" % log_path
+    row["git"] = metadata.git_revision()["revision"]
+    with open(os.path.join(out_dir, "row.json"), "w") as f:
+        json.dump(row, f, indent=2, default=str)
+    return row
