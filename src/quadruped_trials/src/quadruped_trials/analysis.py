@@ -240,6 +240,20 @@ def compute(data, params, window=None, settle=1.0):
             n, total = metrics.unanswered_cycles(js["stamp_ns"][sel], jc["stamp_ns"])
             r.put("unanswered_cycles", n, "/joint_states vs /joint_commands stamps")
             r.put("unanswered_fraction", (n / total) if total else None, "/joint_states vs /joint_commands stamps")
+    # Gaps in the 300 Hz stamped topics: the recorder's per-topic queue (100 messages) overflowed while the
+    # simulator ran faster than the recorder could write, or the source really paused. Unanswered cycles
+    # include such recorder drops of /joint_commands.
+    gaps = 0
+    gap_src = []
+    for key in ("joint_states", "joint_commands", "truth", "imu_raw"):
+        if key in data and len(data[key]["t"]) > 2:
+            d = np.diff(data[key]["t"])
+            gaps += int(np.sum(d > 1.5 * np.median(d)))
+            gap_src.append(bagdata.TOPICS[key])
+    if gap_src:
+        r.put("recorder_gaps", gaps, ", ".join(gap_src))
+    else:
+        r.missing(["recorder_gaps"], "needs /joint_states, /joint_commands, /sim/ground_truth or /imu/data_raw")
     diag = data.get("diagnostics")
     reported = None
     if diag is not None:

@@ -243,16 +243,25 @@ def _progress(done, total, failed, start, n_run, stream):
 
 def run_sweep(spec, out_dir, scheduler=None, workers=None, time_limit=None, retry_failed=False, plots=False,
               stream=sys.stderr):
-    """Run (or resume) a sweep; returns the rows of every trial of the spec."""
+    """Run (or resume) a sweep; returns the rows of every trial of the spec (table and summary written)."""
+    rows = run_trials(expand(spec), out_dir, scheduler=scheduler, workers=workers or spec.get("workers", 2),
+                      time_limit=float(time_limit or spec.get("time_limit", 300.0)), retry_failed=retry_failed,
+                      plots=plots, stream=stream)
+    summarise(spec, rows, os.path.abspath(out_dir))
+    return rows
+
+
+def run_trials(trials, out_dir, scheduler=None, workers=2, time_limit=300.0, retry_failed=False, plots=False,
+               stream=sys.stderr):
+    """Run (or resume) a list of trials on Dask; writes OUT/rows/<key>.json and OUT/results.csv."""
     from dask.distributed import Client, LocalCluster, as_completed
     os.makedirs(os.path.join(out_dir, "rows"), exist_ok=True)
     out_dir = os.path.abspath(out_dir)
     revision = metadata.git_revision()["revision"]
-    trials = expand(spec)
-    limit = float(time_limit or spec.get("time_limit", 300.0))
+    limit = float(time_limit)
+    keys = [trial.trial_key(p, revision) for p in trials]
     rows, todo = {}, []
-    for p in trials:
-        key = trial.trial_key(p, revision)
+    for key, p in zip(keys, trials):
         path = os.path.join(out_dir, "rows", key + ".json")
         if os.path.exists(path):
             with open(path) as f:
@@ -270,16 +279,16 @@ def run_sweep(spec, out_dir, scheduler=None, workers=None, time_limit=None, retr
         if scheduler:
             client = Client(scheduler)
         else:
-            n = int(workers or spec.get("workers", 2))
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                                   silence_logs=40)
+            cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=40)
             client = Client(cluster)
         start = time.monotonic()
         try:
             futures = {}
             for key, p in todo:
-                f = client.submit(run_task, p, os.path.join(out_dir, "trials", key), limit, plots, key=key,
-                                  pure=False)
+                # A trial's own time_limit variable overrides the sweep's.
+                f = client.submit(run_task, p, os.path.join(out_dir, "trials", key),
+                                  float(p.get("time_limit", limit)), plots, key=key, pure=False)
                 futures[f] = (key, p)
             n_run = 0
             for f in as_completed(futures):
@@ -300,9 +309,6 @@ def run_sweep(spec, out_dir, scheduler=None, workers=None, time_limit=None, retr
             client.close()
             if cluster is not None:
                 cluster.close()
-    ordered = [rows[trial.trial_key(p, revision)] for p in trials if trial.trial_key(p, revision) in rows]
-    for r in ordered:
-        r.setdefault("key", trial.trial_key(r.get("params", {}), revision))
+    ordered = [rows[k] for k in keys if k in rows]
     write_table(ordered, os.path.join(out_dir, "results.csv"))
-    summarise(spec, ordered, out_dir)
     return ordered

@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""A simulated trial recorded by record.launch (quadruped_trials' trial runner: its own master), then
+1. analysed offline: the bag's mean speed agrees with the live /sim/ground_truth measurement within 2 %;
+   the parameters, git revision and launch arguments are beside the bag and in it; no /clock in the bag;
+2. its /imu/data_raw replayed twice through attitude_node: identical both times, and within 0.1 deg RMS
+   of the bag's live /imu/data."""
+import json
+import math
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+import rosbag
+import rostest
+import yaml
+
+from quadruped_trials import trial
+
+PROFILE = [[5.0, 0.15, 0.0, 0.0], [3.0, 0.10, 0.0, 0.3]]  # [s, m/s, m/s, rad/s]
+
+
+class RecordAnalyzeReplay(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="record_analyze_")
+        cls.row = trial.run({"profile": PROFILE, "settle": 1.0}, cls.dir, time_limit=400.0, plots=True)
+        print("trial row: %s" % json.dumps({k: cls.row.get(k) for k in ("status", "error", "wall_time", "live")},
+                                           default=str))
+
+    @classmethod
+    def tearDownClass(cls):
+        if os.environ.get("KEEP_TRIAL_DIR"):
+            print("kept %s" % cls.dir)
+        else:
+            shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def setUp(self):
+        if self.row["status"] != "ok":
+            with open(self.row["log"]) as f:
+                tail = f.read()[-3000:]
+            self.fail("trial %s: %s\n%s" % (self.row["status"], self.row.get("error"), tail))
+
+    def test_mean_speed_agrees_with_live(self):
+        live = self.row["live"]["live"]["forward"]
+        bag = self.row["metrics"]["mean_speed"]
+        with open(os.path.join(self.dir, "analysis", "metrics.json")) as f:
+            out = json.load(f)
+        print("RESULT mean speed: bag %.5f m/s, live %.5f m/s (difference %.3f %%), window %s, "
+              "%d ground-truth samples live" % (bag, live, 100.0 * (bag - live) / live, out["window"],
+                                                self.row["live"]["samples"]))
+        self.assertGreater(live, 0.05, "the robot did not walk")
+        self.assertLess(abs(bag - live), 0.02 * abs(live))
+        self.assertEqual(out["window"]["source"], "/trial/event")
+        self.assertEqual(out["metrics"]["falls"], 0)
+        self.assertGreater(out["metrics"]["control_rate"], 250.0)
+        self.assertIn("foot_fr.png", out["plots"])
+        self.assertTrue(os.path.exists(os.path.join(self.dir, "analysis", "report.html")))
+
+    def test_metadata_beside_and_in_the_bag(self):
+        prefix = os.path.join(self.dir, "trial")
+        with open(prefix + ".params.yaml") as f:
+            params = yaml.safe_load(f)
+        self.assertIn("<robot", params["robot_description"])
+        self.assertIn("gait_node", params)
+        with open(prefix + ".info.yaml") as f:
+            info = yaml.safe_load(f)
+        self.assertEqual(len(info["git"]["revision"]), 40)
+        self.assertIn("trial.launch", info["launch_args"])
+        self.assertTrue(any("trial.launch" in c for c in info["roslaunch"]), info["roslaunch"])
+        with rosbag.Bag(prefix + ".bag") as b:
+            topics = b.get_type_and_topic_info().topics
+            comp = b.get_compression_info().compression
+        self.assertNotIn("/clock", topics)
+        for t in ("/trial/info", "/trial/event", "/tf", "/joint_states", "/sim/ground_truth", "/imu/data_raw",
+                  "/imu/data", "/gait/state", "/gait/foot_targets", "/diagnostics", "/cmd_vel"):
+            self.assertIn(t, topics)
+        self.assertEqual(comp, "lz4")
+
+    def replay(self, name):
+        out = os.path.join(self.dir, name + ".npz")
+        p = subprocess.run(["rosrun", "quadruped_trials", "replay_attitude", self.row["bag"], "--out", out],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=400)
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+        return json.loads(p.stdout.strip().splitlines()[-1]), np.load(out)
+
+    def test_attitude_replay_deterministic_and_agrees(self):
+        s1, r1 = self.replay("replay1")
+        s2, r2 = self.replay("replay2")
+        print("RESULT attitude replay: %s; second run %s" % (json.dumps(s1), json.dumps(s2)))
+        self.assertGreater(s1["outputs"], 0.95 * s1["inputs"])
+        np.testing.assert_array_equal(r1["stamp_ns"], r2["stamp_ns"])
+        np.testing.assert_array_equal(r1["q"], r2["q"])  # bit for bit
+        self.assertGreater(s1["pairs"], 0.9 * s1["live_outputs"])
+        self.assertLess(s1["rms_deg"], 0.1)
+
+
+if __name__ == "__main__":
+    import rospy
+    rospy.init_node("test_record_analyze_replay", anonymous=True)
+    rostest.rosrun("quadruped_trials", "record_analyze_replay", RecordAnalyzeReplay)

@@ -1,0 +1,95 @@
+#!/usr/bin/env python3
+"""A sweep of 4 short simulated trials on a LocalCluster of 2 workers; every trial's metrics agree with the
+same trial run alone within that trial's run-to-run spread (TOLERANCE, measured: package README). A resumed
+sweep runs nothing again. A failing trial and a hung one are rows with their logs, and the sweep goes on."""
+import io
+import json
+import os
+import shutil
+import tempfile
+import unittest
+
+import rostest
+
+from quadruped_trials import sweep, trial
+
+SPEC = {
+    "name": "test_sweep",
+    "time_limit": 300,
+    "workers": 2,
+    "base": {"settle": 1.0, "stand_time": 0.5, "profile": [[3.0, "${cmd_vx}", 0.0, 0.0]]},
+    "grid": {"cmd_vx": [0.10, 0.15], "gait_node/period": [0.4, 0.5]},
+    "summary": [{"name": "best", "type": "best", "by": ["gait_node/period"], "over": "cmd_vx",
+                 "metric": "speed_error_rel", "tol": 0.5},
+                {"name": "speed", "type": "plot", "x": "cmd_vx", "metric": "mean_speed", "group": "gait_node/period"}],
+}
+# Allowed |sweep - alone| per metric: the run-to-run spread of these trials (largest max - min over 5 runs of
+# each trial alone, measured with measure_spread in the README), rounded up.
+TOLERANCE = {"mean_speed": 0.004, "mean_lateral_speed": 0.004, "mean_yaw_rate": 0.02, "heading_rms_deg": 0.3}
+
+
+class SweepLocal(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="sweep_local_")
+
+    @classmethod
+    def tearDownClass(cls):
+        if not os.environ.get("KEEP_TRIAL_DIR"):
+            shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def test_sweep_against_alone(self):
+        out = os.path.join(self.dir, "sweep")
+        progress = io.StringIO()
+        rows = sweep.run_sweep(SPEC, out, workers=2, stream=progress)
+        print(progress.getvalue())
+        self.assertEqual(len(rows), 4)
+        self.assertIn("4/4 trials done, 0 failed", progress.getvalue())
+        for r in rows:
+            self.assertEqual(r["status"], "ok", "%s: %s (log %s)" % (r.get("key"), r.get("error"), r.get("log")))
+        with open(os.path.join(out, "results.csv")) as f:
+            lines = f.read().splitlines()
+        self.assertEqual(len(lines), 5)
+        self.assertIn("mean_speed", lines[0])
+        self.assertTrue(os.path.exists(os.path.join(out, "speed.png")))
+        self.assertTrue(os.path.exists(os.path.join(out, "best.csv")))
+        for r in rows:
+            alone = trial.run(sweep.trial_params(r["params"]), os.path.join(self.dir, "alone", r["key"]),
+                              time_limit=300.0)
+            self.assertEqual(alone["status"], "ok", alone.get("error"))
+            for name, tol in TOLERANCE.items():
+                a, b = r["metrics"][name], alone["metrics"][name]
+                print("RESULT %s %s: sweep %.5f alone %.5f difference %.5f (tolerance %.5f)" % (
+                    json.dumps(r["params"]), name, a, b, a - b, tol))
+                self.assertLess(abs(a - b), tol, "%s of %s" % (name, r["params"]))
+        # Resume: everything is done, nothing runs again.
+        progress = io.StringIO()
+        again = sweep.run_sweep(SPEC, out, workers=2, stream=progress)
+        self.assertIn("4 done before, 0 to run", progress.getvalue())
+        self.assertEqual([r["key"] for r in again], [r["key"] for r in rows])
+
+    def test_failed_and_hung_trials_are_rows(self):
+        spec = {"time_limit": 300, "base": {"settle": 0.5, "stand_time": 0.5, "profile": [[1.0, 0.1, 0.0, 0.0]]},
+                "grid": {"case": ["bad", "hung"]}}
+        trials = sweep.expand(spec)
+        # A simulator that refuses its parameters (the launch ends at once) and one that cannot finish in 3 s.
+        trials[0]["sim_node/physics/control_period"] = -1.0
+        trials[1]["time_limit"] = 3.0
+        trials[1]["profile"] = [[600.0, 0.1, 0.0, 0.0]]
+        out = os.path.join(self.dir, "bad")
+        progress = io.StringIO()
+        rows = sweep.run_trials(trials, out, workers=2, time_limit=300, stream=progress)
+        print(progress.getvalue())
+        self.assertEqual(len(rows), 2)
+        bad, hung = rows
+        self.assertEqual(bad["status"], "failed", bad)
+        self.assertTrue(os.path.exists(bad["log"]))
+        self.assertEqual(hung["status"], "timeout", hung)
+        self.assertIn("process group killed", hung["error"])
+        self.assertIn("2/2 trials done, 2 failed", progress.getvalue())
+
+
+if __name__ == "__main__":
+    import rospy
+    rospy.init_node("test_sweep_local", anonymous=True)
+    rostest.rosrun("quadruped_trials", "sweep_local", SweepLocal)
