@@ -19,7 +19,7 @@ import yaml
 
 from quadruped_trials import trial
 
-PROFILE = [[5.0, 0.15, 0.0, 0.0], [3.0, 0.10, 0.0, 0.3]]  # [s, m/s, m/s, rad/s]
+PROFILE = [[4.0, 0.15, 0.0, 0.0], [3.0, 0.10, 0.0, 0.3]]  # [s, m/s, m/s, rad/s]
 
 
 class RecordAnalyzeReplay(unittest.TestCase):
@@ -52,7 +52,7 @@ class RecordAnalyzeReplay(unittest.TestCase):
               "%d ground-truth samples live" % (bag, live, 100.0 * (bag - live) / live, out["window"],
                                                 self.row["live"]["samples"]))
         self.assertGreater(live, 0.05, "the robot did not walk")
-        self.assertLess(abs(bag - live), 0.02 * abs(live))
+        self.assertLess(abs(bag - live), 0.02 * abs(live), "bag %.5f live %.5f m/s" % (bag, live))
         self.assertEqual(out["window"]["source"], "/trial/event")
         self.assertEqual(out["metrics"]["falls"], 0)
         self.assertGreater(out["metrics"]["control_rate"], 250.0)
@@ -90,11 +90,13 @@ class RecordAnalyzeReplay(unittest.TestCase):
         s1, r1 = self.replay("replay1")
         s2, r2 = self.replay("replay2")
         print("RESULT attitude replay: %s; second run %s" % (json.dumps(s1), json.dumps(s2)))
-        self.assertGreater(s1["outputs"], 0.95 * s1["inputs"])
+        msg = "replay 1 %s, replay 2 %s" % (json.dumps(s1), json.dumps(s2))
+        # Every sample after the filter's 0.5 s start window (150 samples at 300 Hz) is answered.
+        self.assertGreaterEqual(s1["outputs"], s1["inputs"] - 160, msg)
         np.testing.assert_array_equal(r1["stamp_ns"], r2["stamp_ns"])
         np.testing.assert_array_equal(r1["q"], r2["q"])  # bit for bit
-        self.assertGreater(s1["pairs"], 0.9 * s1["live_outputs"])
-        self.assertLess(s1["rms_deg"], 0.1)
+        self.assertGreater(s1["pairs"], 0.9 * s1["live_outputs"], msg)
+        self.assertLess(s1["rms_deg"], 0.1, msg)
 
 
 if __name__ == "__main__":

@@ -19,7 +19,9 @@ import yaml
 
 from . import bagdata, metrics, trial
 
-WINDOW = 200  # samples in flight at most (attitude_node's subscriber queue is 1000)
+WINDOW = 8  # samples in flight at most once the filter answers (attitude_node's /imu/data queue is 10)
+START_MARGIN = 0.02  # [s] past the filter's init_duration before waiting for its first answer
+STALL = 10.0  # [s, wall] no answer for this long: the sample was rejected (or the node starved); go on
 
 
 def _attitude_params(bag_params):
@@ -95,32 +97,43 @@ def replay(bag_path, params=None, timeout=300.0):
         if pub.get_num_connections() < 1:
             raise RuntimeError("replay: attitude_node did not subscribe to /imu/data_raw (log %s)" % log.name)
         inputs = 0
+        stalls = 0
+        t_first = None
+        init_duration = float(att.get("init_duration", 0.5)) if isinstance(att, dict) else 0.5
         deadline = time.monotonic() + timeout
         with Bag(bag_path) as b:
             for i, (_, msg, _) in enumerate(b.read_messages(topics=["/imu/data_raw"])):
                 index[msg.header.stamp.to_nsec()] = i
-                stall = time.monotonic() + 2.0
-                while i - done["last"] > WINDOW and time.monotonic() < stall:
-                    time.sleep(0.001)
+                # The filter's start window (init_duration) answers nothing: those samples go at once; after it,
+                # at most WINDOW samples are in flight, so that neither the node's input queue nor its output
+                # queue can overflow however slowly either side runs.
+                t = msg.header.stamp.to_sec()
+                t_first = t if t_first is None else t_first
+                starting = done["last"] < 0 and t - t_first < init_duration + START_MARGIN
+                stall = time.monotonic() + STALL
+                while not starting and i - done["last"] > WINDOW and time.monotonic() < stall:
+                    time.sleep(0.0005)
+                if not starting and i - done["last"] > WINDOW:
+                    stalls += 1  # no answer for STALL s: a rejected sample (no output); go on
                 pub.publish(msg)
                 inputs += 1
                 if time.monotonic() > deadline:
                     raise RuntimeError("replay: wall-clock limit of %.0f s reached" % timeout)
-        # Wait for the last outputs (the filter answers every sample after its start window).
-        idle_end = time.monotonic() + 2.0
+        # Wait for the last outputs: until the last input is answered or nothing came for STALL s.
         n = -1
+        idle_end = time.monotonic() + STALL
         while time.monotonic() < idle_end:
             with lock:
-                if len(out_ns) != n:
-                    n = len(out_ns)
-                    idle_end = time.monotonic() + 1.0
                 if done["last"] >= inputs - 1:
                     break
-            time.sleep(0.02)
+                if len(out_ns) != n:
+                    n = len(out_ns)
+                    idle_end = time.monotonic() + STALL
+            time.sleep(0.01)
         rospy.signal_shutdown("replay done")
         with lock:
             return {"stamp_ns": np.array(out_ns, dtype=np.int64), "q": np.array(out_q), "inputs": inputs,
-                    "source": source}
+                    "stalls": stalls, "source": source}
     finally:
         for p in reversed(procs):
             try:
