@@ -24,7 +24,7 @@ START_MARGIN = 0.02  # [s] past the filter's init_duration before waiting for it
 STALL = 10.0  # [s, wall] no answer for this long: the sample was rejected (or the node starved); go on
 
 
-def _attitude_params(bag_params):
+def attitude_params(bag_params):
     if isinstance(bag_params, dict) and isinstance(bag_params.get("attitude_node"), dict):
         return bag_params["attitude_node"], "bag"
     import rospkg
@@ -45,15 +45,30 @@ def _wait_master(uri, timeout=30.0):
     return False
 
 
-def replay(bag_path, params=None, timeout=300.0):
-    """Run the filter over the bag's /imu/data_raw; returns {'stamp_ns', 'q', 'inputs', 'source'}.
-    `params`: the trial's parameter dict (for /attitude_node), or None to read them from the bag."""
+def live_start_ns(raw_ns, live_ns, init_duration):
+    """Stamp of the input sample the live filter started on: its first output is the first sample at least
+    init_duration after its first input, so that input is the last bag sample at or before first output -
+    init_duration. None if the bag starts after it (the recorder connected later than the filter)."""
+    if len(live_ns) == 0 or len(raw_ns) == 0:
+        return None
+    limit = int(live_ns[0]) - int(round(init_duration * 1e9))
+    before = np.asarray(raw_ns)[np.asarray(raw_ns) <= limit]
+    if len(before) == 0:
+        return None
+    # With regular sampling that is the live filter's first input; a bag started later has no sample there.
+    return int(before[-1])
+
+
+def replay(bag_path, params=None, timeout=300.0, start_ns=None):
+    """Run the filter over the bag's /imu/data_raw (from stamp start_ns on, if given); returns {'stamp_ns',
+    'q', 'inputs', 'stalls', 'source'}. `params`: the trial's parameter dict (for /attitude_node), or None to
+    read them from the bag."""
     from rosbag import Bag
     if params is None:
         from . import analysis
         data = bagdata.read_trial(bag_path)
         params, _ = analysis.load_params(data, bag_path)
-    att, source = _attitude_params(params)
+    att, source = attitude_params(params)
     bag = bagdata.open_bag(bag_path)
     bag.close()
     home = tempfile.mkdtemp(prefix="replay_attitude_")
@@ -102,7 +117,9 @@ def replay(bag_path, params=None, timeout=300.0):
         init_duration = float(att.get("init_duration", 0.5)) if isinstance(att, dict) else 0.5
         deadline = time.monotonic() + timeout
         with Bag(bag_path) as b:
-            for i, (_, msg, _) in enumerate(b.read_messages(topics=["/imu/data_raw"])):
+            msgs = (m for _, m, _ in b.read_messages(topics=["/imu/data_raw"])
+                    if start_ns is None or m.header.stamp.to_nsec() >= start_ns)
+            for i, msg in enumerate(msgs):
                 index[msg.header.stamp.to_nsec()] = i
                 # The filter's start window (init_duration) answers nothing: those samples go at once; after it,
                 # at most WINDOW samples are in flight, so that neither the node's input queue nor its output
