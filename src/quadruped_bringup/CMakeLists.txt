@@ -4,7 +4,9 @@ project(quadruped_bringup)
 find_package(catkin REQUIRED)
 catkin_package()
 
-install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# record.launch's metadata node and replay.launch's path publisher.
+catkin_install_python(PROGRAMS scripts/record_metadata scripts/trial_paths DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -6,9 +6,8 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/analyze_trial scripts/sweep scripts/run_trial scripts/trial_driver
-                      scripts/record_metadata scripts/replay_attitude scripts/trial_paths
-                      DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch rviz specs DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+                      scripts/replay_attitude bench/measure_spread DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch specs DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

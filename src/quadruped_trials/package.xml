@@ -19,14 +19,11 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rospy</exec_depend>
-  <exec_depend>rosgraph</exec_depend>
-  <exec_depend>rosparam</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
-  <exec_depend>rviz</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-psutil</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-pykdl</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- Dask (Debian: python3-distributed). No rosdep key of that name is known to this machine's offline

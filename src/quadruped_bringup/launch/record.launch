@@ -2,7 +2,7 @@
   <!-- Record a trial (works beside sim.launch or robot.launch, or included by them): every topic of
        DESIGN.md's table except /clock (rosbag play regenerates it with its clock option), plus tf, the gait's state,
        targets and markers, /sim/fallen, the assist topics and the trial driver's events; LZ4 compressed.
-       Beside the bag, quadruped_trials/record_metadata writes PREFIX.params.yaml (the parameter server,
+       Beside the bag, its record_metadata node writes PREFIX.params.yaml (the parameter server,
        dumped at the start and again at the end), PREFIX.info.yaml (git revision, launch arguments, host)
        and publishes both, latched, on /trial/info so that the bag holds them too.
        The directory of PREFIX must exist. Relative prefixes are relative to ROS_HOME (the nodes' cwd). -->
@@ -18,7 +18,7 @@
               /tf /tf_static /gait/state /gait/markers /sim/fallen
               /assist/cmd_vel /mux/active /force_follower/state
               /trial/event /trial/info $(arg extra_topics)"/>
-  <node name="record_metadata" pkg="quadruped_trials" type="record_metadata" output="log">
+  <node name="record_metadata" pkg="quadruped_bringup" type="record_metadata" output="log">
     <param name="prefix" value="$(arg prefix)"/>
     <param name="launch_args" value="$(arg launch_args)"/>
   </node>

@@ -12,20 +12,7 @@ import unittest
 import rostest
 
 from quadruped_trials import sweep, trial
-
-SPEC = {
-    "name": "test_sweep",
-    "time_limit": 300,
-    "workers": 2,
-    "base": {"settle": 1.0, "stand_time": 0.5, "profile": [[3.0, "${cmd_vx}", 0.0, 0.0]]},
-    "grid": {"cmd_vx": [0.10, 0.15], "gait_node/period": [0.4, 0.5]},
-    "summary": [{"name": "best", "type": "best", "by": ["gait_node/period"], "over": "cmd_vx",
-                 "metric": "speed_error_rel", "tol": 0.5},
-                {"name": "speed", "type": "plot", "x": "cmd_vx", "metric": "mean_speed", "group": "gait_node/period"}],
-}
-# Allowed |sweep - alone| per metric: the run-to-run spread of these trials (largest max - min over 5 runs of
-# each trial alone, measured with measure_spread in the README), rounded up.
-TOLERANCE = {"mean_speed": 0.004, "mean_lateral_speed": 0.004, "mean_yaw_rate": 0.02, "heading_rms_deg": 0.3}
+from quadruped_trials.reference_trials import SPEC, TOLERANCE
 
 
 class SweepLocal(unittest.TestCase):
