@@ -16,6 +16,8 @@ if(CATKIN_ENABLE_TESTING)
   # A simulated trial recorded by record.launch, analysed (mean speed against the live ground truth), and its
   # /imu/data_raw replayed twice through attitude_node (identical, and against the live /imu/data).
   add_rostest(test/record_analyze_replay.test)
+  # quadruped_bringup/launch/replay.launch (rviz off) on a small synthetic bag.
+  add_rostest(test/replay_launch.test)
   # A sweep of 4 short trials on a LocalCluster of 2 workers against the same trials run alone.
   add_rostest(test/sweep_local.test)
 endif()
