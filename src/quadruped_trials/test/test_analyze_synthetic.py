@@ -202,7 +202,8 @@ class AnalyzeSynthetic(unittest.TestCase):
 
     def test_truncated_bag(self):
         bag = os.path.join(self.dir, "truncated.bag")
-        write_bag(bag, duration=4.0, chunk_threshold=64 * 1024)
+        write_bag(bag, duration=3.0, topics={"/joint_states", "/sim/ground_truth", "/cmd_vel"},
+                  chunk_threshold=32 * 1024)
         size = os.path.getsize(bag)
         with open(bag, "r+b") as f:
             f.truncate(size // 2)
@@ -217,7 +218,7 @@ class AnalyzeSynthetic(unittest.TestCase):
         self.assertEqual(rc, 0, se)
         with open(os.path.join(out, "metrics.json")) as f:
             r = json.load(f)
-        self.assertLess(r["bag"]["duration"], 3.5)  # about half of the 4 s
+        self.assertLess(r["bag"]["duration"], 2.5)  # about half of the 3 s
         self.assertAlmostEqual(r["metrics"]["control_rate"], 300.0, delta=0.5)
 
     def test_empty_and_garbage_files(self):

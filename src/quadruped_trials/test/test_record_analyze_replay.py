@@ -19,7 +19,7 @@ import yaml
 
 from quadruped_trials import trial
 
-PROFILE = [[4.0, 0.15, 0.0, 0.0], [3.0, 0.10, 0.0, 0.3]]  # [s, m/s, m/s, rad/s]
+PROFILE = [[3.0, 0.15, 0.0, 0.0], [2.0, 0.10, 0.0, 0.3]]  # [s, m/s, m/s, rad/s]
 
 
 class RecordAnalyzeReplay(unittest.TestCase):
