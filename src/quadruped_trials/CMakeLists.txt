@@ -18,6 +18,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/record_analyze_replay.test)
   # quadruped_bringup/launch/replay.launch (rviz off) on a small synthetic bag.
   add_rostest(test/replay_launch.test)
+  # The sweep spec format, overrides, resume key, table and summaries (no trials).
+  add_rostest(test/sweep_spec.test)
   # A sweep of 4 short trials on a LocalCluster of 2 workers against the same trials run alone.
   add_rostest(test/sweep_local.test)
 endif()
