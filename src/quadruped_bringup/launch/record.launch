@@ -9,6 +9,8 @@
   <arg name="prefix" default="trial" doc="path of the bag without .bag: PREFIX.bag, PREFIX.params.yaml, PREFIX.info.yaml"/>
   <arg name="launch_args" default="" doc="free text saved in PREFIX.info.yaml (e.g. the arguments given to sim.launch)"/>
   <arg name="extra_topics" default="" doc="more topics to record, space separated"/>
+  <arg name="wait_for_description" default="30.0"
+       doc="[s, wall] the metadata waits this long for /robot_description before dumping the parameters"/>
   <arg name="buffsize" default="512" doc="rosbag record input queue [MB] (a slow disk must not drop 300 Hz topics)"/>
 
   <node name="record" pkg="rosbag" type="record" output="log"
@@ -21,5 +23,6 @@
   <node name="record_metadata" pkg="quadruped_bringup" type="record_metadata" output="log">
     <param name="prefix" value="$(arg prefix)"/>
     <param name="launch_args" value="$(arg launch_args)"/>
+    <param name="wait_for_description" value="$(arg wait_for_description)"/>
   </node>
 </launch>

@@ -26,7 +26,10 @@ class RecordAnalyzeReplay(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="record_analyze_")
-        cls.row = trial.run({"profile": PROFILE, "settle": 1.0}, cls.dir, time_limit=400.0, plots=True)
+        # real_time_factor 1: the simulator never outruns the recorder by more than real time (rosbag record's
+        # per-topic queues hold 100 messages), so the bag holds every message even on a loaded machine.
+        cls.row = trial.run({"profile": PROFILE, "settle": 1.0, "real_time_factor": 1.0}, cls.dir, time_limit=400.0,
+                            plots=True)
         print("trial row: %s" % json.dumps({k: cls.row.get(k) for k in ("status", "error", "wall_time", "live")},
                                            default=str))
 
@@ -55,7 +58,7 @@ class RecordAnalyzeReplay(unittest.TestCase):
         self.assertLess(abs(bag - live), 0.02 * abs(live), "bag %.5f live %.5f m/s" % (bag, live))
         self.assertEqual(out["window"]["source"], "/trial/event")
         self.assertEqual(out["metrics"]["falls"], 0)
-        self.assertGreater(out["metrics"]["control_rate"], 250.0)
+        self.assertAlmostEqual(out["metrics"]["control_rate"], 1.0 / 0.0033, delta=1.0)
         self.assertIn("foot_fr.png", out["plots"])
         self.assertTrue(os.path.exists(os.path.join(self.dir, "analysis", "report.html")))
 

@@ -101,7 +101,7 @@ DRIFT_METRICS = ["heading_drift_deg", "heading_drift_deg_per_m"]
 FORCE_METRICS = ["force_mean", "force_std", "force_ripple_rms", "force_ripple_p2p"]
 CMD_RIPPLE_METRICS = ["cmd_ripple_rms", "cmd_ripple_p2p"]
 ATTITUDE_METRICS = ["attitude_roll_rms_deg", "attitude_pitch_rms_deg", "attitude_yaw_rms_deg"]
-RATE_METRICS = ["control_rate", "control_period_jitter"]
+RATE_METRICS = ["control_rate", "control_rate_recorded", "control_period_jitter"]
 DEADLINE_METRICS = ["unanswered_cycles", "unanswered_fraction"]
 
 
@@ -229,9 +229,12 @@ def compute(data, params, window=None, settle=1.0):
         r.missing(RATE_METRICS + DEADLINE_METRICS, "needs /joint_states")
     else:
         sel = metrics.select(js["t"], t0, t1)
-        rt = metrics.rate(js["t"][sel])
-        r.put("control_rate", rt, "/joint_states stamps")
         d = np.diff(js["t"][sel])
+        # 1 / median period: the source's rate, unaffected by messages the recorder dropped; the recorded
+        # rate (N - 1) / T counts what the bag holds.
+        r.put("control_rate", (1.0 / float(np.median(d))) if len(d) and np.median(d) > 0 else None,
+              "/joint_states stamps (1 / median period)")
+        r.put("control_rate_recorded", metrics.rate(js["t"][sel]), "/joint_states stamps ((N - 1) / T)")
         r.put("control_period_jitter", float(np.std(d)) if len(d) > 1 else None, "/joint_states stamps")
         jc = data.get("joint_commands")
         if jc is None:

@@ -13,7 +13,7 @@ import yaml
 from . import metadata
 
 # Keys of a trial's parameters that are not ROS parameters.
-SPECIAL = ("profile", "settle", "stand_time", "gait", "cmd_topic")
+SPECIAL = ("profile", "settle", "stand_time", "gait", "cmd_topic", "real_time_factor")
 
 
 def free_port():
@@ -63,6 +63,23 @@ def _kill_group(proc, grace=10.0):
             return
 
 
+def _wait_subscribed(master_uri, topic, node, timeout, proc):
+    """Wait until `node` subscribes `topic` on the master (False on timeout or if proc died)."""
+    import xmlrpc.client
+    end = time.monotonic() + timeout
+    master = xmlrpc.client.ServerProxy(master_uri)
+    while time.monotonic() < end and proc.poll() is None:
+        try:
+            _, _, state = master.getSystemState("/run_trial")
+            for name, nodes in state[1]:
+                if name == topic and node in nodes:
+                    return True
+        except OSError:
+            pass
+        time.sleep(0.1)
+    return False
+
+
 def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=False, retries=1):
     """Run one trial. params: {'profile': [[dur, vx, vy, wz], ...], 'settle': s, 'gait': preset,
     '<node>/<param path>': value, ...}. Returns the row: status (ok | failed | timeout), wall time, log,
@@ -88,22 +105,43 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
         env["ROS_LOG_DIR"] = os.path.join(env["ROS_HOME"], "log")
         os.makedirs(env["ROS_LOG_DIR"], exist_ok=True)
         cmd = ["roslaunch", "-p", str(port), "quadruped_trials", "trial.launch", "prefix:=" + prefix,
-               "record:=" + ("true" if record else "false"), "overrides:=" + overrides,
+               "record:=false", "overrides:=" + overrides,
                "profile:=" + json.dumps(params.get("profile", [[4.0, 0.15, 0.0, 0.0]])),
                "settle:=%s" % params.get("settle", 1.0), "stand_time:=%s" % params.get("stand_time", 1.0),
                "gait:=%s" % params.get("gait", "trot"), "cmd_topic:=%s" % params.get("cmd_topic", "cmd_vel"),
-               "result_file:=" + result_file]
+               "real_time_factor:=%s" % params.get("real_time_factor", 0.0), "result_file:=" + result_file]
         row["command"] = " ".join(cmd)
         start = time.monotonic()
+        recorder = None
         with open(log_path, "w") as log:
-            proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
-                                    start_new_session=True)
+            if record:
+                # The recorder first (it starts the master): subscribed before the simulator publishes, the bag
+                # holds the trial from its first message, the attitude filter's first input included.
+                rec_cmd = ["roslaunch", "-p", str(port), "quadruped_bringup", "record.launch", "prefix:=" + prefix,
+                           "launch_args:=" + " ".join(cmd[3:])]
+                recorder = subprocess.Popen(rec_cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
+                                            start_new_session=True)
+                ready = _wait_subscribed(env["ROS_MASTER_URI"], "/imu/data_raw", "/record", time_limit, recorder)
+                if not ready:
+                    log.write("run_trial: the recorder did not subscribe\n")
+                    log.flush()
+            proc = None
+            if recorder is None or ready:
+                proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
+                                        start_new_session=True)
             try:
-                rc = proc.wait(timeout=time_limit)
-                status = "ok" if rc == 0 else "failed"
+                if proc is None:
+                    rc = None
+                    status = "timeout" if time.monotonic() - start >= time_limit else "failed"
+                else:
+                    rc = proc.wait(timeout=max(1.0, time_limit - (time.monotonic() - start)))
+                    status = "ok" if rc == 0 else "failed"
             except subprocess.TimeoutExpired:
                 rc, status = None, "timeout"
-            _kill_group(proc)
+            if proc is not None:
+                _kill_group(proc)
+            if recorder is not None:
+                _kill_group(recorder)  # SIGINT: rosbag record closes the bag, then the master goes
         row.update({"status": status, "returncode": rc, "wall_time": time.monotonic() - start, "port": port,
                     "attempt": attempt})
         with open(log_path) as f:
