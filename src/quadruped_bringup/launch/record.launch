@@ -7,7 +7,7 @@
        and publishes both, latched, on /trial/info so that the bag holds them too.
        The directory of PREFIX must exist. Relative prefixes are relative to ROS_HOME (the nodes' cwd). -->
   <arg name="prefix" default="trial" doc="path of the bag without .bag: PREFIX.bag, PREFIX.params.yaml, PREFIX.info.yaml"/>
-  <arg name="launch_args" default="" doc="free text saved in PREFIX.info.yaml (e.g. the arguments given to sim.launch)"/>
+  <arg name="launch_args" default="" doc="free text saved in PREFIX.info.yaml, e.g. the arguments given to sim.launch (as NAME=VALUE: roslaunch ignores a value holding :=)"/>
   <arg name="extra_topics" default="" doc="more topics to record, space separated"/>
   <arg name="wait_for_description" default="30.0"
        doc="[s, wall] the metadata waits this long for /robot_description before dumping the parameters"/>

@@ -118,7 +118,9 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
                 # The recorder first (it starts the master): subscribed before the simulator publishes, the bag
                 # holds the trial from its first message, the attitude filter's first input included.
                 rec_cmd = ["roslaunch", "-p", str(port), "quadruped_bringup", "record.launch", "prefix:=" + prefix,
-                           "launch_args:=" + " ".join(cmd[3:])]
+                           # roslaunch ignores an argument holding ':=' twice: NAME=VALUE here (the exact
+                           # command lines are in PREFIX.info.yaml's roslaunch list too).
+                           "launch_args:=" + " ".join(cmd[3:]).replace(":=", "=")]
                 recorder = subprocess.Popen(rec_cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
                                             start_new_session=True)
                 ready = _wait_subscribed(env["ROS_MASTER_URI"], "/imu/data_raw", "/record", time_limit, recorder)
