@@ -99,7 +99,13 @@ class RecordAnalyzeReplay(unittest.TestCase):
         np.testing.assert_array_equal(r1["stamp_ns"], r2["stamp_ns"])
         np.testing.assert_array_equal(r1["q"], r2["q"])  # bit for bit
         self.assertGreater(s1["pairs"], 0.9 * s1["live_outputs"], msg)
-        self.assertLess(s1["rms_deg"], 0.1, msg)
+        if s1["start"].startswith("live filter start"):
+            # The replay saw the live filter's input sequence: it is the live output.
+            self.assertLess(s1["rms_deg"], 0.1, msg)
+        else:
+            # The bag began after the live filter (the recorder connected to the simulator a few samples late):
+            # the two yaw frames differ by a constant (no magnetometer), the rest must agree.
+            self.assertLess(s1["rms_deg_yaw_aligned"], 0.1, msg)
 
 
 if __name__ == "__main__":

@@ -174,6 +174,24 @@ def compare(replayed, live_ns, live_q):
         return None
     a = np.array([p[0] for p in pairs])
     b = np.array([p[1] for p in pairs])
-    ang = metrics.quaternion_angle(replayed["q"][a], np.asarray(live_q)[b])
+    qr, ql = replayed["q"][a], np.asarray(live_q)[b]
+    ang = metrics.quaternion_angle(qr, ql)
+    # Without a magnetometer each filter's yaw is relative to its own first sample: a replay that starts on
+    # another sample than the live filter (the bag began after it) differs by a constant yaw. Remove the yaw
+    # offset at the first pair (a rotation about the world z axis) for the aligned figure.
+    _, _, yr = metrics.rpy_from_quat(qr[0])
+    _, _, yl = metrics.rpy_from_quat(ql[0])
+    d = float(metrics.wrap(yl - yr))
+    rot = np.array([0.0, 0.0, np.sin(d / 2.0), np.cos(d / 2.0)])
+    ang_aligned = metrics.quaternion_angle(_qmul(rot, qr), ql)
     return {"pairs": len(pairs), "rms": metrics.rms(ang), "max": float(np.max(ang)),
-            "first_stamp_ns": int(replayed["stamp_ns"][a[0]])}
+            "rms_yaw_aligned": metrics.rms(ang_aligned), "max_yaw_aligned": float(np.max(ang_aligned)),
+            "yaw_offset": d, "first_stamp_ns": int(replayed["stamp_ns"][a[0]])}
+
+
+def _qmul(p, q):
+    """Hamilton product p * q of quaternions (x, y, z, w); p a single quaternion, q an array."""
+    px, py, pz, pw = p
+    qx, qy, qz, qw = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    return np.stack([pw * qx + px * qw + py * qz - pz * qy, pw * qy - px * qz + py * qw + pz * qx,
+                     pw * qz + px * qy - py * qx + pz * qw, pw * qw - px * qx - py * qy - pz * qz], axis=1)
