@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""Simulator trial of the odometry: walk with a constant /cmd_vel and compare /odom_legs (leg odometry) and
+/odom (gait_node's commanded-velocity odometry) with /sim/ground_truth.
+
+Both estimates are compared over the walk (from the first command to the end): the displacement each one
+reports, turned by its heading offset to the truth at the start, against the true displacement.
+  drift = |R(yaw_true0 - yaw_est0) (p_est1 - p_est0) - (p_true1 - p_true0)|   (planar; 3-D printed too)
+  ratio = drift / distance walked (true planar path length)
+Parameters (private): vx, wz [m/s, rad/s]; duration [s] of walking; max_drift_ratio (leg odometry);
+max_heading_error [rad] (leg odometry); stand_time [s] after "standing" before walking (default 1).
+Prints RESULT lines (in the test log) and asserts on the leg odometry only.
+"""
+import bisect
+import math
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from quadruped_msgs.msg import GaitState
+from std_msgs.msg import Bool
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def wrap(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+class Track:
+    """Time-ordered (t, x, y, z, yaw) samples of one Odometry topic."""
+
+    def __init__(self):
+        self.t = []
+        self.s = []
+        self.lock = threading.Lock()
+
+    def add(self, msg):
+        p = msg.pose.pose
+        with self.lock:
+            self.t.append(msg.header.stamp.to_sec())
+            self.s.append((p.position.x, p.position.y, p.position.z, yaw_of(p.orientation)))
+
+    def at(self, t):
+        with self.lock:
+            i = bisect.bisect_left(self.t, t)
+            if not self.t:
+                return None
+            i = min(max(i, 0), len(self.t) - 1)
+            if i > 0 and abs(self.t[i - 1] - t) < abs(self.t[i] - t):
+                i -= 1
+            return self.t[i], self.s[i]
+
+    def between(self, t0, t1):
+        with self.lock:
+            return [s for t, s in zip(self.t, self.s) if t0 <= t <= t1]
+
+
+class SimOdometry(unittest.TestCase):
+    def setUp(self):
+        self.truth, self.legs, self.command = Track(), Track(), Track()
+        self.fallen = False
+        self.mode = None
+        rospy.Subscriber("sim/ground_truth", Odometry, self.truth.add, queue_size=200)
+        rospy.Subscriber("odom_legs", Odometry, self.legs.add, queue_size=200)
+        rospy.Subscriber("odom", Odometry, self.command.add, queue_size=200)
+        rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
+        rospy.Subscriber("gait/state", GaitState, self.on_state)
+        self.last_legs = None
+        rospy.Subscriber("odom_legs", Odometry, self.on_legs, queue_size=1)
+        self.pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+
+    def on_fallen(self, msg):
+        self.fallen = self.fallen or msg.data
+
+    def on_state(self, msg):
+        self.mode = msg.mode
+
+    def on_legs(self, msg):
+        self.last_legs = msg
+
+    def sleep_sim(self, duration, cmd=None):
+        end = rospy.Time.now() + rospy.Duration(duration)
+        rate = rospy.Rate(20.0)
+        while not rospy.is_shutdown() and rospy.Time.now() < end:
+            if cmd is not None:
+                self.pub.publish(cmd)
+            rate.sleep()
+
+    def drift(self, track, t0, t1, name):
+        a, b = track.at(t0), track.at(t1)
+        ta, tb = self.truth.at(t0), self.truth.at(t1)
+        self.assertIsNotNone(a, "no %s received" % name)
+        self.assertLess(abs(a[0] - t0), 0.02, "%s: no sample near the start" % name)
+        self.assertLess(abs(b[0] - t1), 0.02, "%s: no sample near the end" % name)
+        (x0, y0, z0, yaw0), (x1, y1, z1, yaw1) = a[1], b[1]
+        (X0, Y0, Z0, YAW0), (X1, Y1, Z1, YAW1) = ta[1], tb[1]
+        d = YAW0 - yaw0
+        ex, ey = x1 - x0, y1 - y0
+        rx, ry = math.cos(d) * ex - math.sin(d) * ey, math.sin(d) * ex + math.cos(d) * ey
+        planar = math.hypot(rx - (X1 - X0), ry - (Y1 - Y0))
+        full = math.sqrt(planar ** 2 + ((z1 - z0) - (Z1 - Z0)) ** 2)
+        heading = abs(wrap((yaw1 - yaw0) - (YAW1 - YAW0)))
+        return planar, full, heading
+
+    def test_odometry(self):
+        vx = rospy.get_param("~vx", 0.0)
+        wz = rospy.get_param("~wz", 0.0)
+        duration = rospy.get_param("~duration", 8.0)
+        max_ratio = rospy.get_param("~max_drift_ratio")
+        max_heading = rospy.get_param("~max_heading_error", 0.05)
+        stand_time = rospy.get_param("~stand_time", 1.0)
+
+        wall_end = time.monotonic() + 120.0
+        while not rospy.is_shutdown() and self.mode != "standing":
+            self.assertLess(time.monotonic(), wall_end, "gait never reached 'standing' (mode %s)" % self.mode)
+            time.sleep(0.05)
+        self.sleep_sim(stand_time)
+        cmd = Twist()
+        cmd.linear.x, cmd.angular.z = vx, wz
+        t0 = rospy.Time.now().to_sec()
+        self.sleep_sim(duration, cmd)
+        t1 = rospy.Time.now().to_sec() - 0.05  # let the last estimates arrive
+        time.sleep(0.2)
+
+        path = self.truth.between(t0, t1)
+        self.assertGreater(len(path), 100, "no ground truth received")
+        dist = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(path, path[1:]))
+        climb = path[-1][2] - path[0][2]
+        figures = {}
+        for name, track in (("legs", self.legs), ("command", self.command)):
+            planar, full, heading = self.drift(track, t0, t1, name)
+            figures[name] = (planar, full, heading)
+            print("RESULT %s odometry=%s vx=%.3f wz=%.3f t=%.2f distance=%.4f climb=%.4f drift=%.4f ratio=%.4f "
+                  "drift3d=%.4f ratio3d=%.4f heading_error=%.4f" % (
+                      self._testMethodName, name, vx, wz, t1 - t0, dist, climb, planar, planar / dist, full,
+                      full / dist, heading))
+            rospy.loginfo("%s odometry: drift %.4f m over %.4f m (%.2f %%), 3-D %.4f m, heading error %.4f rad",
+                          name, planar, dist, 100.0 * planar / dist, full, heading)
+        msg = self.last_legs
+        self.assertIsNotNone(msg)
+        self.assertEqual(msg.header.frame_id, "odom")
+        self.assertEqual(msg.child_frame_id, "base_link")
+        for i in (0, 7, 14, 21, 28, 35):
+            self.assertGreater(msg.pose.covariance[i], 0.0, "pose covariance[%d] not filled" % i)
+        for i in (0, 7, 14, 35):
+            self.assertGreater(msg.twist.covariance[i], 0.0, "twist covariance[%d] not filled" % i)
+
+        self.assertFalse(self.fallen, "the robot fell")
+        self.assertGreater(dist, 0.5 * abs(vx) * duration, "the robot hardly walked")
+        planar, _, heading = figures["legs"]
+        self.assertLess(planar / dist, max_ratio, "leg odometry drift %.4f m over %.4f m" % (planar, dist))
+        self.assertLess(heading, max_heading, "leg odometry heading error %.4f rad" % heading)
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_sim_odometry")
+    rostest.rosrun("quadruped_estimation", "sim_odometry", SimOdometry)
