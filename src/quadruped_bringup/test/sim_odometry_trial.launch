@@ -13,6 +13,7 @@
   <arg name="max_drift_ratio" doc="leg odometry: largest position error allowed / distance walked"/>
   <arg name="max_heading_error" default="0.05" doc="leg odometry: largest heading change error allowed [rad]"/>
   <arg name="time_limit" default="600.0"/>
+  <arg name="bag" default="" doc="record the trial's topics to this bag file (debugging)"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="0.0"/>
@@ -29,6 +30,9 @@
     <arg name="odometry" value="legs"/>
     <arg name="odom_topic" value="odom_legs"/>
   </include>
+
+  <node name="record" pkg="rosbag" type="record" if="$(eval bag != '')"
+        args="-O $(arg bag) /odom /odom_legs /sim/ground_truth /gait/state /joint_states /imu/data /diagnostics"/>
 
   <test test-name="$(arg test_name)" pkg="quadruped_estimation" type="test_sim_odometry.py"
         time-limit="$(arg time_limit)">

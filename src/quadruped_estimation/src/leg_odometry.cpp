@@ -13,7 +13,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -128,6 +130,38 @@ struct LegOdometry::Impl
       v.setZero();
   }
 
+  static constexpr std::size_t kMaxImuQueue = 100;  // 0.33 s at 300 Hz
+  std::deque<std::pair<double, ImuInput>> imu_queue;
+  double last_imu_stamp = -std::numeric_limits<double>::infinity();
+
+  // Bring the state to the sample's time with the previous acceleration, then hold this sample's.
+  void applyImu(double stamp, const ImuInput& imu)
+  {
+    if (initialised)
+      predict(stamp);
+    const Eigen::Matrix3d Rbi = c.imu_rotation.toRotationMatrix();
+    q_wb = imu.orientation.normalized() * c.imu_rotation.conjugate();
+    omega_b = Rbi * imu.angular_velocity;
+    // Specific force at the IMU -> at the body origin: minus the centripetal term omega x (omega x r)
+    // (the angular-acceleration term needs a differentiated gyro and is left in the process noise).
+    const Eigen::Vector3d& r = c.imu_position;
+    const Eigen::Vector3d f_b = Rbi * imu.linear_acceleration - omega_b.cross(omega_b.cross(r));
+    acc_w = q_wb * f_b - Eigen::Vector3d(0.0, 0.0, c.gravity);
+    orientation_cov = imu.orientation_covariance;
+    imu_t = have_imu ? std::max(imu_t, stamp) : stamp;
+    have_imu = true;
+  }
+
+  // Apply the queued IMU samples up to time `to`, in order.
+  void drainImu(double to)
+  {
+    while (!imu_queue.empty() && imu_queue.front().first <= to)
+    {
+      applyImu(imu_queue.front().first, imu_queue.front().second);
+      imu_queue.pop_front();
+    }
+  }
+
   void clearFilter()
   {
     initialised = false;
@@ -137,7 +171,8 @@ struct LegOdometry::Impl
     all_rejected_since = std::numeric_limits<double>::quiet_NaN();
   }
 
-  void kinematics(std::size_t leg, const Eigen::Vector3d& q, Eigen::Vector3d& p, Eigen::Matrix3d& J) const
+  void kinematics(std::size_t leg, const Eigen::Vector3d& q, Eigen::Vector3d& p, Eigen::Matrix3d& J,
+                  Eigen::Matrix3d* Jw = nullptr) const
   {
     for (int j = 0; j < 3; ++j)
       q_kdl(static_cast<unsigned>(j)) = q[j];
@@ -148,6 +183,8 @@ struct LegOdometry::Impl
     jac_solvers[leg].JntToJac(q_kdl, jac_kdl);
     p = Eigen::Vector3d(f.p.x(), f.p.y(), f.p.z());
     J = jac_kdl.data.topRows<3>();
+    if (Jw)
+      *Jw = jac_kdl.data.bottomRows<3>();  // angular velocity of the foot (shank) relative to base_link
   }
 
   // Propagate the state to time `to` with the held IMU acceleration (zero-order hold).
@@ -195,12 +232,17 @@ struct LegOdometry::Impl
   void legMeasurement(std::size_t leg, const LegInput& in, Eigen::Vector3d& z, Eigen::Matrix3d& R)
   {
     Eigen::Vector3d p;
-    Eigen::Matrix3d J;
-    kinematics(leg, in.q[leg], p, J);
+    Eigen::Matrix3d J, Jw;
+    kinematics(leg, in.q[leg], p, J, &Jw);
     feet[leg] = p;
     const Eigen::Matrix3d Rwb = q_wb.toRotationMatrix();
-    // A foot fixed on the ground: 0 = v_b + omega x p + J dq  =>  v_b = -(J dq + omega x p).
-    const Eigen::Vector3d v_b = -(J * in.dq[leg] + omega_b.cross(p));
+    // A foot sphere (centre p) rolling without slipping on the ground: its contact point, rho below the centre
+    // along the world vertical, is at rest. The centre then moves at w_foot x (rho up) over the ground:
+    //   v_b + w x p + J dq = rho (w + Jw dq) x up   =>   v_b = -(J dq + w x p) + rho (w + Jw dq) x up.
+    // (rho = 0: a point foot fixed on the ground.)
+    const Eigen::Vector3d up = Rwb.transpose().col(2);
+    const Eigen::Vector3d v_b =
+        -(J * in.dq[leg] + omega_b.cross(p)) + c.foot_radius * (omega_b + Jw * in.dq[leg]).cross(up);
     z = Rwb * v_b;
     const double sq = c.joint_velocity_noise * c.joint_velocity_noise;
     const double sw = c.gyro_noise * c.gyro_noise;
@@ -230,6 +272,8 @@ void LegOdometry::reset()
   m.clearFilter();
   m.have_imu = false;
   m.imu_t = -std::numeric_limits<double>::infinity();
+  m.imu_queue.clear();
+  m.last_imu_stamp = -std::numeric_limits<double>::infinity();
   ++m.counters.resets;
 }
 
@@ -245,27 +289,31 @@ ImuResult LegOdometry::addImu(double t, const ImuInput& imu)
     return ImuResult::kRejected;
   }
   ImuResult result = ImuResult::kAccepted;
-  const double latest = m.initialised ? m.t : m.imu_t;
-  if (std::isfinite(latest) && t < latest - m.c.reset_on_time_jump)
+  if (std::isfinite(m.last_imu_stamp) && t < m.last_imu_stamp - m.c.reset_on_time_jump)
   {
     reset();
     result = ImuResult::kReset;
   }
-  // Bring the state to this sample's time with the previous acceleration, then hold this one.
-  if (m.initialised)
-    m.predict(t);
-  const Eigen::Matrix3d Rbi = m.c.imu_rotation.toRotationMatrix();
-  const Eigen::Quaterniond q_wi = imu.orientation.normalized();
-  m.q_wb = q_wi * m.c.imu_rotation.conjugate();
-  m.omega_b = Rbi * imu.angular_velocity;
-  // Specific force at the IMU -> at the body origin: minus the centripetal term omega x (omega x r)
-  // (the angular-acceleration term needs a differentiated gyro and is left in the process noise).
-  const Eigen::Vector3d r = m.c.imu_position;
-  const Eigen::Vector3d f_b = Rbi * imu.linear_acceleration - m.omega_b.cross(m.omega_b.cross(r));
-  m.acc_w = m.q_wb * f_b - Eigen::Vector3d(0.0, 0.0, m.c.gravity);
-  m.orientation_cov = imu.orientation_covariance;
-  m.imu_t = std::max(t, m.have_imu ? m.imu_t : t);
-  m.have_imu = true;
+  else if (t <= m.last_imu_stamp)
+  {
+    ++m.counters.imu_rejected;  // duplicate or out of order
+    return ImuResult::kRejected;
+  }
+  m.last_imu_stamp = t;
+  if (!m.initialised || t <= m.t)
+  {
+    // Not running yet, or older than the state: only the attitude and rate are of use.
+    m.applyImu(t, imu);
+    return result;
+  }
+  // The filter runs on the legs' clock: IMU samples ahead of it wait until a leg sample passes them (the
+  // two streams arrive on separate connections and either may lag under load).
+  m.imu_queue.emplace_back(t, imu);
+  while (m.imu_queue.size() > Impl::kMaxImuQueue)
+  {
+    m.applyImu(m.imu_queue.front().first, m.imu_queue.front().second);
+    m.imu_queue.pop_front();
+  }
   return result;
 }
 
@@ -335,6 +383,7 @@ LegResult LegOdometry::addLegs(double t, const LegInput& in)
     m.initialised = true;
     return LegResult::kInitialised;
   }
+  m.drainImu(t);
   m.predict(t);
   if (stance < m.c.min_stance_feet)
   {

@@ -163,10 +163,10 @@ LegOdometryNode::LegOdometryNode(ros::NodeHandle nh, ros::NodeHandle pnh, const 
   });
 
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
-  imu_sub_ = nh_.subscribe("imu/data", 20, &LegOdometryNode::onImu, this, ros::TransportHints().tcpNoDelay());
-  gait_sub_ = nh_.subscribe("gait/state", 20, &LegOdometryNode::onGaitState, this, ros::TransportHints().tcpNoDelay());
+  imu_sub_ = nh_.subscribe("imu/data", 100, &LegOdometryNode::onImu, this, ros::TransportHints().tcpNoDelay());
+  gait_sub_ = nh_.subscribe("gait/state", 100, &LegOdometryNode::onGaitState, this, ros::TransportHints().tcpNoDelay());
   joint_sub_ =
-      nh_.subscribe("joint_states", 20, &LegOdometryNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
+      nh_.subscribe("joint_states", 100, &LegOdometryNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
   ROS_INFO("leg odometry: %s in %s (imu_link at %.3f %.3f %.3f m), publishing %s%s", base_frame_.c_str(),
            odom_frame_.c_str(), odom_->config().imu_position.x(), odom_->config().imu_position.y(),
            odom_->config().imu_position.z(), odom_pub_.getTopic().c_str(),
@@ -195,8 +195,8 @@ void LegOdometryNode::onImu(const sensor_msgs::Imu::ConstPtr& msg)
   const ImuResult r = odom_->addImu(msg->header.stamp.toSec(), in);
   if (r == ImuResult::kRejected)
   {
-    last_problem_ = "imu sample with NaN/inf or a non-unit quaternion";
-    ROS_WARN_THROTTLE(5.0, "leg odometry: IMU sample rejected (NaN/inf or non-unit quaternion); %lu so far",
+    last_problem_ = "imu sample with NaN/inf, a non-unit quaternion or out of order";
+    ROS_WARN_THROTTLE(5.0, "leg odometry: IMU sample rejected (NaN/inf, non-unit quaternion or out of order); %lu so far",
                       static_cast<unsigned long>(odom_->counters().imu_rejected));
   }
   else if (r == ImuResult::kReset)
@@ -216,6 +216,8 @@ void LegOdometryNode::onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg
     return;
   }
   std::array<bool, kLegs> found{};
+  Contacts c;
+  c.t = msg->header.stamp.toSec();
   for (std::size_t k = 0; k < n; ++k)
   {
     for (std::size_t i = 0; i < kLegs; ++i)
@@ -223,12 +225,12 @@ void LegOdometryNode::onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg
       if (msg->leg_name[k] != quadruped_ik::kLegNames[i])
         continue;
       found[i] = true;
-      gait_stance_[i] = msg->in_stance[k];
+      c.stance[i] = msg->in_stance[k];
       // Stance progress only while the pattern runs; standing, all feet are down for good.
       const bool stepping = msg->mode == "walking" || msg->mode == "stopping";
       const double beta = msg->duty_factor;
       const double phase = msg->leg_phase[k];
-      gait_progress_[i] = (stepping && msg->in_stance[k] && beta > 0.0 && std::isfinite(phase)) ?
+      c.progress[i] = (stepping && msg->in_stance[k] && beta > 0.0 && std::isfinite(phase)) ?
                               std::min(1.0, std::max(0.0, phase / beta)) :
                               -1.0;
     }
@@ -239,7 +241,11 @@ void LegOdometryNode::onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg
     last_problem_ = "gait/state lacks a leg";
     return;
   }
-  gait_t_ = msg->header.stamp.toSec();
+  if (!contacts_.empty() && c.t < contacts_.back().t)
+    contacts_.clear();  // time went back (sim reset, bag loop)
+  contacts_.push_back(c);
+  while (contacts_.size() > 200)
+    contacts_.pop_front();
   have_gait_ = true;
 }
 
@@ -274,9 +280,18 @@ void LegOdometryNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg
     ROS_WARN_THROTTLE(5.0, "leg odometry: /joint_states lacks position or velocity of some leg joints (those legs "
                            "are skipped)");
   }
-  // The gait answers this very message after we get it: its last state is one cycle old, which is fine.
-  const bool contacts = have_gait_ && std::abs(t - gait_t_) <= contact_timeout_;
-  if (!contacts)
+  // The gait answers this very message after we get it: its last state is usually one cycle old (fine).
+  const Contacts* c = nullptr;
+  for (auto it = contacts_.rbegin(); it != contacts_.rend(); ++it)
+  {
+    if (it->t <= t + 1e-6)
+    {
+      c = &*it;
+      break;
+    }
+  }
+  const bool fresh = c && t - c->t <= contact_timeout_;
+  if (!fresh)
   {
     ++stale_contacts_;
     if (have_gait_)
@@ -284,8 +299,8 @@ void LegOdometryNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg
   }
   for (std::size_t i = 0; i < kLegs; ++i)
   {
-    input_.in_stance[i] = contacts && gait_stance_[i];
-    input_.stance_progress[i] = gait_progress_[i];
+    input_.in_stance[i] = fresh && c->stance[i];
+    input_.stance_progress[i] = fresh ? c->progress[i] : -1.0;
   }
   last_result_ = odom_->addLegs(t, input_);
   if (last_result_ == LegResult::kReset)

@@ -14,6 +14,7 @@
 #include <sensor_msgs/JointState.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -58,12 +59,17 @@ private:
   bool publish_tf_ = true;
   double contact_timeout_ = 0.05;  // [s]
 
-  // Contact schedule from /gait/state.
+  // Contact schedule from /gait/state, the last ones by stamp: the joint_states and gait/state streams
+  // arrive on separate connections and either may lag under load; each joint sample takes the latest
+  // schedule not newer than itself.
+  struct Contacts
+  {
+    double t = 0.0;
+    std::array<bool, kLegs> stance{};
+    std::array<double, kLegs> progress{{-1.0, -1.0, -1.0, -1.0}};
+  };
+  std::deque<Contacts> contacts_;
   bool have_gait_ = false;
-  double gait_t_ = 0.0;
-  std::array<bool, kLegs> gait_stance_{};
-  std::array<double, kLegs> gait_progress_{{-1.0, -1.0, -1.0, -1.0}};
-  std::array<int, kLegs> gait_leg_index_{{-1, -1, -1, -1}};
 
   // Counters for diagnostics.
   std::uint64_t incomplete_joint_states_ = 0, stale_contacts_ = 0, bad_gait_states_ = 0, published_ = 0;

@@ -113,11 +113,10 @@ struct World
   }
 };
 
+// The synthetic world keeps the foot centres fixed (point feet): no rolling term.
 qe::LegOdometryConfig defaultConfig()
 {
-  qe::LegOdometryConfig c;
-  c.foot_radius = 0.01;  // quadruped.urdf
-  return c;
+  return qe::LegOdometryConfig();
 }
 
 qe::LegOdometry makeOdometry(qe::LegOdometryConfig c = defaultConfig())
@@ -166,8 +165,8 @@ TEST(LegOdometry, ExactVelocityAndPositionWithFeetFixed)
     ASSERT_EQ(r, k == 0 ? qe::LegResult::kInitialised : qe::LegResult::kUpdated) << "cycle " << k;
     if (k == 0)
     {
-      // Start: (0, 0, body height above the ground): foot centres 0.14 m below base_link, plus the radius.
-      EXPECT_NEAR(odom.position().z(), 0.14 + odom.config().foot_radius, 1e-6);
+      // Start: (0, 0, body height above the feet): foot centres 0.14 m below base_link (radius 0 here).
+      EXPECT_NEAR(odom.position().z(), 0.14, 1e-6);
       start = odom.position();
     }
   }
@@ -384,6 +383,49 @@ TEST(LegOdometry, ImuMountIsApplied)
   EXPECT_LT(odom.orientation().angularDistance(world.attitude(150 * kDt)), 1e-9);
   EXPECT_LT((odom.angularVelocityBody() - Vector3d(0.0, 0.0, 0.5)).norm(), 1e-9);
   EXPECT_LT((odom.velocityWorld() - world.v).norm(), 1e-6);
+}
+
+// Sphere feet (radius 1 cm) rolling on the ground while the body moves and pitches: the centre of each foot
+// moves over the ground; with the radius known the velocity is exact, with point feet assumed it is not.
+TEST(LegOdometry, RollingSphereFeet)
+{
+  const quadruped_ik::LegKinematics kin(urdf());
+  const Vector3d v_b(0.2, 0.0, 0.0), w_b(0.0, 0.4, 0.0);
+  std::array<double, 2> error{};
+  for (int run = 0; run < 2; ++run)
+  {
+    qe::LegOdometryConfig c;
+    c.foot_radius = run == 0 ? 0.01 : 0.0;
+    qe::LegOdometry odom = makeOdometry(c);
+    qe::LegInput in;
+    const Vector3d up = Vector3d::UnitZ();  // level body at this instant
+    for (std::size_t i = 0; i < qe::kLegs; ++i)
+    {
+      Vector3d p;
+      Eigen::Matrix3d J;
+      odom.footKinematics(i, nominalQ(i), p, J);
+      // Angular Jacobian from the URDF's joint axes (roll about x, pitch and knee about y; at zero roll all
+      // three are base_link's x, y, y): an independent check of the core's KDL angular rows.
+      Eigen::Matrix3d Jw;
+      Jw << 1, 0, 0, 0, 1, 1, 0, 0, 0;
+      const Eigen::Matrix3d up_x = (Eigen::Matrix3d() << 0, -up.z(), up.y(), up.z(), 0, -up.x(), -up.y(), up.x(), 0)
+                                       .finished();
+      // (J + rho [up]x Jw) dq = -(v + w x p) - rho [up]x w   (rolling without slip; see leg_odometry.cpp)
+      const double rho = 0.01;
+      in.q[i] = nominalQ(i);
+      in.dq[i] = (J + rho * up_x * Jw).lu().solve(-(v_b + w_b.cross(p)) - rho * up_x * w_b);
+      in.valid[i] = true;
+      in.in_stance[i] = true;
+    }
+    qe::ImuInput imu;
+    imu.angular_velocity = w_b;
+    imu.linear_acceleration = Vector3d(0.0, 0.0, kG);
+    odom.addImu(0.0, imu);
+    odom.addLegs(0.0, in);
+    error[static_cast<std::size_t>(run)] = (odom.velocityWorld() - v_b).norm();
+  }
+  EXPECT_LT(error[0], 1e-9);
+  EXPECT_GT(error[1], 1e-3);
 }
 
 TEST(LegOdometry, BadConfigIsRefused)

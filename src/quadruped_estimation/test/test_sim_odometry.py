@@ -22,6 +22,7 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from quadruped_msgs.msg import GaitState
 from std_msgs.msg import Bool
+from diagnostic_msgs.msg import DiagnosticArray
 
 
 def yaw_of(q):
@@ -74,6 +75,13 @@ class SimOdometry(unittest.TestCase):
         self.last_legs = None
         rospy.Subscriber("odom_legs", Odometry, self.on_legs, queue_size=1)
         self.pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.diag = {}
+        rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag, queue_size=20)
+
+    def on_diag(self, msg):
+        for s in msg.status:
+            if s.name.endswith("leg odometry"):
+                self.diag = {kv.key: kv.value for kv in s.values}
 
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
@@ -106,6 +114,10 @@ class SimOdometry(unittest.TestCase):
         planar = math.hypot(rx - (X1 - X0), ry - (Y1 - Y0))
         full = math.sqrt(planar ** 2 + ((z1 - z0) - (Z1 - Z0)) ** 2)
         heading = abs(wrap((yaw1 - yaw0) - (YAW1 - YAW0)))
+        # Error along and across the true start heading (scale error vs sideways error).
+        ux, uy = math.cos(YAW0), math.sin(YAW0)
+        ex, ey = rx - (X1 - X0), ry - (Y1 - Y0)
+        self.components = (ux * ex + uy * ey, -uy * ex + ux * ey, (z1 - z0) - (Z1 - Z0))
         return planar, full, heading
 
     def test_odometry(self):
@@ -137,11 +149,12 @@ class SimOdometry(unittest.TestCase):
             planar, full, heading = self.drift(track, t0, t1, name)
             figures[name] = (planar, full, heading)
             print("RESULT %s odometry=%s vx=%.3f wz=%.3f t=%.2f distance=%.4f climb=%.4f drift=%.4f ratio=%.4f "
-                  "drift3d=%.4f ratio3d=%.4f heading_error=%.4f" % (
+                  "drift3d=%.4f ratio3d=%.4f heading_error=%.4f err_along=%.4f err_across=%.4f err_z=%.4f" % (
                       self._testMethodName, name, vx, wz, t1 - t0, dist, climb, planar, planar / dist, full,
-                      full / dist, heading))
+                      full / dist, heading, *self.components))
             rospy.loginfo("%s odometry: drift %.4f m over %.4f m (%.2f %%), 3-D %.4f m, heading error %.4f rad",
                           name, planar, dist, 100.0 * planar / dist, full, heading)
+        print("DIAG leg odometry: %s" % ", ".join("%s=%s" % kv for kv in sorted(self.diag.items())))
         msg = self.last_legs
         self.assertIsNotNone(msg)
         self.assertEqual(msg.header.frame_id, "odom")
