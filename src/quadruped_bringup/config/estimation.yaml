@@ -31,6 +31,9 @@ soft_gate: 7.81                # [-] innovation d^2 (chi-square, 3 dof, 95 %) ab
 reject_gate: 16.27             # [-] d^2 above this (99.9 %): the foot slips, its measurement is rejected
 max_reject_time: 0.3           # [s] every stance foot rejected this long: velocity restarted from the legs
 min_stance_feet: 1             # [-] fewer stance feet: prediction only in that cycle
+# Touchdown detection from /joint_states effort: ground reaction F = -J^-T tau, vertical part F_z (world).
+contact_force_min: 4.0         # [N] a scheduled stance foot with less load is not on the ground: skipped (0: off)
+contact_force_full: 10.0       # [N] below this load the foot's velocity std grows by contact_force_full / F_z
 
 # --- start
 initial_velocity_sigma: 0.05   # [m/s] velocity std at start (velocity := mean of the stance feet)

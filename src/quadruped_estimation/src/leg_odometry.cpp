@@ -76,6 +76,9 @@ void validate(const LegOdometryConfig& c)
   quadruped_common::requireAtLeast(c.min_stance_feet, 1, "min_stance_feet");
   if (c.min_stance_feet > static_cast<int>(kLegs))
     throw std::invalid_argument("min_stance_feet must be <= 4");
+  requireNonNegative(c.contact_force_min, "contact_force_min");
+  if (!(std::isfinite(c.contact_force_full) && c.contact_force_full >= c.contact_force_min))
+    throw std::invalid_argument("contact_force_full must be >= contact_force_min");
   requirePositive(c.initial_velocity_sigma, "initial_velocity_sigma");
   requirePositive(c.initial_bias_sigma, "initial_bias_sigma");
   requirePositive(c.initial_height_sigma, "initial_height_sigma");
@@ -109,6 +112,7 @@ struct LegOdometry::Impl
   std::array<double, kLegs> d2{};
   std::array<Eigen::Vector3d, kLegs> feet{};
   std::array<Eigen::Vector3d, kLegs> leg_v{};
+  std::array<double, kLegs> force{};
   LegOdometryCounters counters;
 
   Impl(const LegOdometryConfig& config, quadruped_ik::LegKinematics k) : c(config), kin(std::move(k))
@@ -252,6 +256,12 @@ struct LegOdometry::Impl
     const double s = in.stance_progress[leg];
     if (s >= 0.0 && (s < c.transition_fraction || s > 1.0 - c.transition_fraction))
       Rb *= c.transition_inflation * c.transition_inflation;
+    const double f = force[leg];
+    if (std::isfinite(f) && c.contact_force_full > 0.0 && f < c.contact_force_full)
+    {
+      const double k = c.contact_force_full / std::max(f, 1e-3);
+      Rb *= k * k;  // a lightly loaded foot (touching down, lifting off) rolls and skids more
+    }
     // Attitude uncertainty rotates the measured velocity: d(R v) = -[R v]x dtheta.
     const Eigen::Matrix3d Sv = skew(z);
     R = Rwb * Rb * Rwb.transpose() + Sv * orientation_cov * Sv.transpose();
@@ -340,18 +350,34 @@ LegResult LegOdometry::addLegs(double t, const LegInput& in)
     ++m.counters.leg_late;
     return LegResult::kLate;
   }
-  // Legs with finite joints; the others are skipped this cycle.
+  // Legs with finite joints; the others are skipped this cycle. Scheduled stance feet without load too.
   std::array<bool, kLegs> usable{};
   int stance = 0;
   for (std::size_t i = 0; i < kLegs; ++i)
   {
     const bool ok = in.valid[i] && finite(in.q[i]) && finite(in.dq[i]);
+    m.force[i] = std::numeric_limits<double>::quiet_NaN();
     if (!ok)
     {
       m.status[i] = FootStatus::kInvalid;
       ++m.counters.invalid_legs;
     }
     usable[i] = ok && in.in_stance[i];
+    if (usable[i] && in.has_effort[i] && finite(in.effort[i]) && m.have_imu)
+    {
+      Eigen::Vector3d p;
+      Eigen::Matrix3d J;
+      m.kinematics(i, in.q[i], p, J);
+      // Statics: tau = J^T f_env (force the foot exerts); the ground pushes back with -f_env.
+      const Eigen::Vector3d f_b = -J.transpose().fullPivLu().solve(in.effort[i]);
+      m.force[i] = (m.q_wb * f_b).z();
+      if (m.c.contact_force_min > 0.0 && !(m.force[i] >= m.c.contact_force_min))
+      {
+        usable[i] = false;
+        m.status[i] = FootStatus::kUnloaded;
+        ++m.counters.foot_unloaded;
+      }
+    }
     stance += usable[i] ? 1 : 0;
   }
   if (!m.initialised)
@@ -521,6 +547,10 @@ const std::array<double, kLegs>& LegOdometry::footMahalanobis() const
 const std::array<Eigen::Vector3d, kLegs>& LegOdometry::footPositions() const
 {
   return impl_->feet;
+}
+const std::array<double, kLegs>& LegOdometry::footForces() const
+{
+  return impl_->force;
 }
 const std::array<Eigen::Vector3d, kLegs>& LegOdometry::legVelocities() const
 {

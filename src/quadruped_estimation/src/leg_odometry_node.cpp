@@ -65,6 +65,8 @@ LegOdometryConfig loadConfig(const ros::NodeHandle& pnh)
   optional(pnh, "reject_gate", c.reject_gate);
   optional(pnh, "max_reject_time", c.max_reject_time);
   optional(pnh, "min_stance_feet", c.min_stance_feet);
+  optional(pnh, "contact_force_min", c.contact_force_min);
+  optional(pnh, "contact_force_full", c.contact_force_full);
   optional(pnh, "initial_velocity_sigma", c.initial_velocity_sigma);
   optional(pnh, "initial_bias_sigma", c.initial_bias_sigma);
   optional(pnh, "initial_height_sigma", c.initial_height_sigma);
@@ -128,7 +130,7 @@ LegOdometryNode::LegOdometryNode(ros::NodeHandle nh, ros::NodeHandle pnh, const 
       pnh_, {"gravity", "accel_noise", "accel_bias_walk", "position_noise", "stale_accel_noise", "imu_timeout",
              "max_dt", "max_measurement_lag", "reset_on_time_jump", "joint_velocity_noise", "gyro_noise",
              "foot_velocity_noise", "transition_fraction", "transition_inflation", "soft_gate", "reject_gate",
-             "max_reject_time", "min_stance_feet", "initial_velocity_sigma", "initial_bias_sigma",
+             "max_reject_time", "min_stance_feet", "contact_force_min", "contact_force_full", "initial_velocity_sigma", "initial_bias_sigma",
              "initial_height_sigma", "odom_frame", "base_frame", "imu_frame", "publish_tf", "contact_timeout",
              "expected_rate"});
 
@@ -271,6 +273,16 @@ void LegOdometryNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg
       input_.dq[i][static_cast<int>(j)] = msg->velocity[static_cast<std::size_t>(k)];
     }
     input_.valid[i] = ok;
+    // Torques are optional (load check): all three of the leg or none.
+    bool effort = ok;
+    for (std::size_t j = 0; effort && j < quadruped_ik::kJointsPerLeg; ++j)
+    {
+      const int k = joints_[i * quadruped_ik::kJointsPerLeg + j];
+      effort = static_cast<std::size_t>(k) < msg->effort.size();
+      if (effort)
+        input_.effort[i][static_cast<int>(j)] = msg->effort[static_cast<std::size_t>(k)];
+    }
+    input_.has_effort[i] = effort;
     complete = complete && ok;
   }
   if (!complete)
@@ -387,6 +399,7 @@ void LegOdometryNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   stat.add("foot updates", c.foot_updates);
   stat.add("foot updates down-weighted", c.foot_down_weighted);
   stat.add("foot slips rejected", c.foot_slips);
+  stat.add("stance feet without load", c.foot_unloaded);
   stat.add("cycles without stance foot", c.no_contact_cycles);
   stat.add("predictions with stale IMU", c.stale_imu_predictions);
   stat.add("velocity resets", c.velocity_resets);

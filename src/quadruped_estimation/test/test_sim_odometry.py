@@ -129,8 +129,11 @@ class SimOdometry(unittest.TestCase):
         stand_time = rospy.get_param("~stand_time", 1.0)
 
         wall_end = time.monotonic() + 120.0
-        while not rospy.is_shutdown() and self.mode != "standing":
-            self.assertLess(time.monotonic(), wall_end, "gait never reached 'standing' (mode %s)" % self.mode)
+        # Both odometries must be running before the walk starts (nodes start at their own pace).
+        while not rospy.is_shutdown() and (self.mode != "standing" or self.last_legs is None or
+                                           self.command.at(0.0) is None):
+            self.assertLess(time.monotonic(), wall_end, "gait never reached 'standing' (mode %s) or no /odom_legs"
+                            % self.mode)
             time.sleep(0.05)
         self.sleep_sim(stand_time)
         cmd = Twist()

@@ -49,6 +49,11 @@ struct LegOdometryConfig
   double reject_gate = 16.27;          // [-] d^2 above this: the foot is slipping, its measurement rejected
   double max_reject_time = 0.3;        // [s] all stance feet rejected this long: velocity reset to the legs'
   int min_stance_feet = 1;             // [-] fewer feet in stance: no leg update in that cycle
+  // Load check from the joint torques (touchdown detection): ground reaction F = -J^-T tau, its world-vertical
+  // part F_z. A scheduled stance foot with F_z below contact_force_min is not (yet, or no longer) on the
+  // ground: skipped. Between min and full its velocity noise std grows by full / F_z. 0: no load check.
+  double contact_force_min = 0.0;   // [N]
+  double contact_force_full = 0.0;  // [N] (>= contact_force_min)
 
   // Start.
   double initial_velocity_sigma = 0.05;  // [m/s] velocity std at start (velocity := mean of the stance feet)
@@ -74,6 +79,8 @@ struct LegInput
   std::array<Eigen::Vector3d, kLegs> q;   // [rad] hip_roll, hip_pitch, knee per leg (kLegNames order)
   std::array<Eigen::Vector3d, kLegs> dq;  // [rad/s]
   std::array<bool, kLegs> valid{};        // false: this leg's joints are missing or not finite (skipped)
+  std::array<Eigen::Vector3d, kLegs> effort;  // [N m] measured joint torques (load check), if has_effort
+  std::array<bool, kLegs> has_effort{};       // false: no (finite) torques for this leg: no load check
   std::array<bool, kLegs> in_stance{};
   // Progress through the current stance in [0, 1] (phase / duty factor); < 0: unknown (no transition inflation).
   std::array<double, kLegs> stance_progress{{-1.0, -1.0, -1.0, -1.0}};
@@ -102,6 +109,7 @@ enum class FootStatus
 {
   kSwing,
   kInvalid,     // joints missing/NaN
+  kUnloaded,    // scheduled stance but the joint torques show no load (not on the ground)
   kUsed,        // accepted with its nominal noise (transition inflation included)
   kDownWeighted,
   kSlipping,    // rejected by the gate
@@ -111,7 +119,7 @@ struct LegOdometryCounters
 {
   std::uint64_t imu_samples = 0, imu_rejected = 0;
   std::uint64_t leg_samples = 0, leg_late = 0, leg_rejected = 0, invalid_legs = 0;
-  std::uint64_t foot_updates = 0, foot_down_weighted = 0, foot_slips = 0;
+  std::uint64_t foot_updates = 0, foot_down_weighted = 0, foot_slips = 0, foot_unloaded = 0;
   std::uint64_t no_contact_cycles = 0, stale_imu_predictions = 0, velocity_resets = 0, resets = 0;
 };
 
@@ -149,6 +157,8 @@ public:
   const std::array<FootStatus, kLegs>& footStatus() const;
   const std::array<double, kLegs>& footMahalanobis() const;     // d^2 of the innovation (0 if not used)
   const std::array<Eigen::Vector3d, kLegs>& footPositions() const;  // [m] FK in base_link
+  // World-vertical ground reaction of each foot from its joint torques in the last update [N] (NaN: none).
+  const std::array<double, kLegs>& footForces() const;
   // Velocity of the body measured by leg i alone (world frame) in the last update.
   const std::array<Eigen::Vector3d, kLegs>& legVelocities() const;
 
