@@ -249,6 +249,7 @@ void LegOdometryNode::onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg
   while (contacts_.size() > 200)
     contacts_.pop_front();
   have_gait_ = true;
+  processPending();
 }
 
 void LegOdometryNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg)
@@ -293,32 +294,57 @@ void LegOdometryNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg
                            "are skipped)");
   }
   // The gait answers this very message after we get it: its last state is usually one cycle old (fine).
-  const Contacts* c = nullptr;
-  for (auto it = contacts_.rbegin(); it != contacts_.rend(); ++it)
+  if (!pending_.empty() && t < pending_.back().first)
+    pending_.clear();  // time went back (sim reset, bag loop)
+  pending_.emplace_back(t, input_);
+  processPending();
+}
+
+void LegOdometryNode::processPending()
+{
+  // Each joint sample waits for the gait's answer to it (the /gait/state of the same stamp) unless the gait
+  // is silent for longer than contact_timeout (then: load check alone, or prediction only).
+  while (!pending_.empty())
   {
-    if (it->t <= t + 1e-6)
+    const double t = pending_.front().first;
+    LegInput& in = pending_.front().second;
+    const Contacts* c = nullptr;
+    for (auto it = contacts_.rbegin(); it != contacts_.rend(); ++it)
     {
-      c = &*it;
-      break;
+      if (it->t <= t + 1e-6)
+      {
+        c = &*it;
+        break;
+      }
     }
+    const bool answered = !contacts_.empty() && contacts_.back().t >= t - 1e-6;
+    const bool gait_silent = pending_.back().first - t > contact_timeout_ || pending_.size() > 90;
+    if (!answered && !gait_silent)
+      return;
+    const bool fresh = c && t - c->t <= contact_timeout_;
+    bool any_effort = false;
+    for (std::size_t i = 0; i < kLegs; ++i)
+      any_effort = any_effort || in.has_effort[i];
+    // Without the schedule, every loaded foot counts as stance (touchdown detection from the torques).
+    const bool by_load = !fresh && any_effort && odom_->config().contact_force_min > 0.0;
+    if (!fresh)
+    {
+      ++stale_contacts_;
+      if (have_gait_)
+        last_problem_ = by_load ? "gait/state stale: stance from foot load only" : "gait/state stale: no stance known";
+    }
+    for (std::size_t i = 0; i < kLegs; ++i)
+    {
+      in.in_stance[i] = fresh ? c->stance[i] : by_load;
+      in.stance_progress[i] = fresh ? c->progress[i] : -1.0;
+    }
+    last_result_ = odom_->addLegs(t, in);
+    if (last_result_ == LegResult::kReset)
+      ROS_WARN("leg odometry: joint_states time jumped backwards: filter reset");
+    if (odom_->initialised() && last_result_ != LegResult::kLate && last_result_ != LegResult::kRejected)
+      publish(ros::Time(t));
+    pending_.pop_front();
   }
-  const bool fresh = c && t - c->t <= contact_timeout_;
-  if (!fresh)
-  {
-    ++stale_contacts_;
-    if (have_gait_)
-      last_problem_ = "gait/state stale: no stance feet known";
-  }
-  for (std::size_t i = 0; i < kLegs; ++i)
-  {
-    input_.in_stance[i] = fresh && c->stance[i];
-    input_.stance_progress[i] = fresh ? c->progress[i] : -1.0;
-  }
-  last_result_ = odom_->addLegs(t, input_);
-  if (last_result_ == LegResult::kReset)
-    ROS_WARN("leg odometry: joint_states time jumped backwards: filter reset");
-  if (odom_->initialised() && last_result_ != LegResult::kLate && last_result_ != LegResult::kRejected)
-    publish(msg->header.stamp);
 }
 
 void LegOdometryNode::publish(const ros::Time& stamp)

@@ -18,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 
 namespace quadruped_estimation
 {
@@ -42,6 +43,7 @@ private:
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
   void onImu(const sensor_msgs::Imu::ConstPtr& msg);
   void onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg);
+  void processPending();
   void publish(const ros::Time& stamp);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
@@ -69,6 +71,7 @@ private:
     std::array<double, kLegs> progress{{-1.0, -1.0, -1.0, -1.0}};
   };
   std::deque<Contacts> contacts_;
+  std::deque<std::pair<double, LegInput>> pending_;  // joint samples waiting for their gait state
   bool have_gait_ = false;
 
   // Counters for diagnostics.

@@ -18,6 +18,10 @@ from sensor_msgs.msg import Imu, JointState
 LEGS = ["fr", "fl", "br", "bl"]
 NOMINAL = {"fr": (0.0, 0.795399, -1.590798), "fl": (0.0, 0.795399, -1.590798),
            "br": (0.0, -0.795399, 1.590798), "bl": (0.0, -0.795399, 1.590798)}
+# Joint torques holding a quarter of the 3.1 kg robot on each foot in the nominal stance: tau = J^T (0, 0, -F)
+# with F = 7.6 N (the node's load check needs at least contact_force_min).
+EFFORT = {"fr": (0.228, 0.0, 0.543), "fl": (-0.228, 0.0, 0.543), "br": (0.228, 0.0, -0.543),
+          "bl": (-0.228, 0.0, -0.543)}
 
 
 class LegOdometryNodeTest(unittest.TestCase):
@@ -59,7 +63,7 @@ class LegOdometryNodeTest(unittest.TestCase):
                 js.name.append("%s_%s" % (leg, name))
                 js.position.append(NOMINAL[leg][j])
                 js.velocity.append(float("nan") if leg == nan_leg else 0.0)
-                js.effort.append(0.0)
+                js.effort.append(EFFORT[leg][j])
         imu = Imu()
         imu.header.stamp = stamp
         imu.header.frame_id = "imu_link"

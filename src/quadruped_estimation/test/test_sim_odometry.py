@@ -140,8 +140,11 @@ class SimOdometry(unittest.TestCase):
         cmd.linear.x, cmd.angular.z = vx, wz
         t0 = rospy.Time.now().to_sec()
         self.sleep_sim(duration, cmd)
-        t1 = rospy.Time.now().to_sec() - 0.05  # let the last estimates arrive
-        time.sleep(0.2)
+        t1 = rospy.Time.now().to_sec()
+        # The estimators run beside the lockstep loop and may lag it under load: wait for them to pass t1.
+        wall_end = time.monotonic() + 30.0
+        while time.monotonic() < wall_end and not all(tr.t and tr.t[-1] >= t1 for tr in (self.legs, self.command)):
+            time.sleep(0.05)
 
         path = self.truth.between(t0, t1)
         self.assertGreater(len(path), 100, "no ground truth received")
