@@ -31,7 +31,5 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
-  <test_depend>geometry_msgs</test_depend>
-  <test_depend>nav_msgs</test_depend>
   <test_depend>quadruped_msgs</test_depend>
 </package>
