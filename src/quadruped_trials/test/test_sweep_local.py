@@ -41,9 +41,14 @@ class SweepLocal(unittest.TestCase):
         self.assertTrue(os.path.exists(os.path.join(out, "speed.png")))
         self.assertTrue(os.path.exists(os.path.join(out, "best.csv")))
         for r in rows:
+            self.assertIsNotNone(r["metrics"], r)
+            missing = [n for n in TOLERANCE if r["metrics"].get(n) is None]
+            self.assertEqual(missing, [], "sweep row %s lacks %s: %s" % (r["key"], missing, r.get("unavailable")))
             alone = trial.run(sweep.trial_params(r["params"]), os.path.join(self.dir, "alone", r["key"]),
                               time_limit=300.0)
             self.assertEqual(alone["status"], "ok", alone.get("error"))
+            missing = [n for n in TOLERANCE if alone["metrics"].get(n) is None]
+            self.assertEqual(missing, [], "alone run lacks %s: %s" % (missing, alone.get("unavailable")))
             for name, tol in TOLERANCE.items():
                 a, b = r["metrics"][name], alone["metrics"][name]
                 print("RESULT %s %s: sweep %.5f alone %.5f difference %.5f (tolerance %.5f)" % (

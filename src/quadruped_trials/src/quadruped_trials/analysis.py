@@ -125,7 +125,8 @@ def compute(data, params, window=None, settle=1.0):
         sel = metrics.select(p["t"], t0, t1)
         bv = metrics.body_velocity(p["t"][sel], p["x"][sel], p["y"][sel], p["yaw"][sel])
         if bv is None:
-            r.missing(SPEED_METRICS + DRIFT_METRICS, "fewer than 2 %s samples in the window" % src)
+            r.missing(SPEED_METRICS + DRIFT_METRICS, "fewer than 2 %s samples in the window [%.3f, %.3f] (the bag has "
+                      "them from %.3f to %.3f)" % (src, t0, t1, p["t"][0], p["t"][-1]))
         else:
             r.put("mean_speed", bv["forward"], src)
             r.put("mean_lateral_speed", bv["lateral"], src)

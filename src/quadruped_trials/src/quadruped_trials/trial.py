@@ -12,6 +12,8 @@ import yaml
 
 from . import metadata
 
+RECORDER_DRAIN = 3.0  # [s, wall] between the end of the trial and stopping the recorder
+
 # Keys of a trial's parameters that are not ROS parameters.
 SPECIAL = ("profile", "settle", "stand_time", "gait", "cmd_topic", "real_time_factor")
 
@@ -143,7 +145,10 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
             if proc is not None:
                 _kill_group(proc)
             if recorder is not None:
-                _kill_group(recorder)  # SIGINT: rosbag record closes the bag, then the master goes
+                # A starved recorder may still be behind the simulator: give it time to take in what is on its
+                # sockets, then SIGINT (rosbag record closes the bag; then the master goes).
+                time.sleep(RECORDER_DRAIN)
+                _kill_group(recorder)
         row.update({"status": status, "returncode": rc, "wall_time": time.monotonic() - start, "port": port,
                     "attempt": attempt})
         with open(log_path) as f:
@@ -170,7 +175,7 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
         try:
             a = analysis.analyze(prefix + ".bag", os.path.join(out_dir, "analysis"), plots=plots)
             row["metrics"] = a["metrics"]
-            row["unavailable"] = sorted(a["unavailable"])
+            row["unavailable"] = a["unavailable"]
         except BagError as e:
             row["status"] = "failed"
             row["error"] = "analysis: %s" % e
