@@ -17,6 +17,11 @@ if(CATKIN_ENABLE_TESTING)
   # gait_node / its nodelet with gait.yaml (quadruped_gait's interface test).
   add_rostest(test/gait_node.test)
   add_rostest(test/gait_nodelet.test)
+  # Leg odometry (quadruped_estimation via launch/estimation.launch) against the ground truth, beside the
+  # gait's commanded-velocity odometry.
+  foreach(trial forward turn rough_slope)
+    add_rostest(test/sim_odometry_${trial}.test)
+  endforeach()
   # Simulator walking trials (lockstep, fixed seed; sim + ik + gait), measured on /sim/ground_truth.
   foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope_long_stance
           stand_still turn_left_05 turn_right_05)

@@ -11,6 +11,7 @@
   <exec_depend>nodelet</exec_depend>
   <exec_depend>quadruped_attitude</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>quadruped_estimation</exec_depend>
   <exec_depend>quadruped_gait</exec_depend>
   <exec_depend>quadruped_ik</exec_depend>
   <exec_depend>quadruped_sim</exec_depend>
