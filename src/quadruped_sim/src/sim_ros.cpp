@@ -133,6 +133,7 @@ void SimRos::run(const std::function<bool()>& keep_running)
     {
       sim_->reset();
       reset_requested_ = false;
+      next_diag_ = 0.0;
       wall_start_ = ros::WallTime::now();
       sim_start_ = sim_->time();
       publishFallen();
@@ -166,7 +167,13 @@ void SimRos::run(const std::function<bool()>& keep_running)
     sim_->step();
     if (sim_->fallen() != fallen_published_)
       publishFallen();
-    updater_.update();
+    // Every second of sim time, by the simulator's own clock: Updater::update() would wait for ros::Time to
+    // pass its last report again after a /sim/reset took the time back.
+    if (sim_->time() >= next_diag_)
+    {
+      updater_.force_update();
+      next_diag_ = sim_->time() + 1.0;
+    }
   }
 }
 
@@ -473,7 +480,7 @@ void SimRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   const SimCounters& c = sim_->counters();
   const ros::WallTime now = ros::WallTime::now();
   const double wall = (now - diag_wall_).toSec();
-  const double rtf = wall > 0.0 ? (sim_->time() - diag_sim_) / wall : 0.0;
+  const double rtf = wall > 0.0 && sim_->time() >= diag_sim_ ? (sim_->time() - diag_sim_) / wall : 0.0;
   diag_wall_ = now;
   diag_sim_ = sim_->time();
   if (sim_->fallen())

@@ -76,5 +76,6 @@ private:
   std::uint64_t missed_ = 0, bad_commands_ = 0, diag_missed_ = 0, diag_bad_ = 0;
   ros::WallTime wall_start_, diag_wall_;
   double sim_start_ = 0.0, diag_sim_ = 0.0;
+  double next_diag_ = 0.0;  // [s, sim] of the next diagnostics report
 };
 }  // namespace quadruped_sim

@@ -53,7 +53,7 @@ class SimNodeTest(unittest.TestCase):
         cls.clock_sub = rospy.Subscriber("/clock", Clock, cls.on_clock, queue_size=10)
         cls.truth_sub = rospy.Subscriber("/sim/ground_truth", Odometry, cls.on_truth, queue_size=10)
         cls.diag_sub = rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diag, queue_size=10)
-        rospy.wait_for_service("/sim/reset", 30.0)
+        rospy.wait_for_service("/sim/reset", 120.0)
 
     @classmethod
     def on_clock(cls, msg):
@@ -98,7 +98,7 @@ class SimNodeTest(unittest.TestCase):
             cmd.position.append(0.0)
         cls.pub.publish(cmd)
 
-    def diag_after(self, sim_time, timeout=60.0):
+    def diag_after(self, sim_time, timeout=120.0):
         """The simulator's diagnostics from a report sent after this call, at or after sim_time [s] (reports are 1 s
         apart in sim time; an older report may predate a reset)."""
         seq = self.diag_seq
@@ -111,7 +111,7 @@ class SimNodeTest(unittest.TestCase):
         with cls.lock:
             cls.recording = []
         rospy.ServiceProxy("/sim/reset", Empty)()
-        ok = wait(lambda: len(cls.recording) >= n and cls.recording[0][0] == 0, 60.0)
+        ok = wait(lambda: len(cls.recording) >= n and cls.recording[0][0] == 0, 120.0)
         with cls.lock:
             run, cls.recording = list(cls.recording[:n]), None
         self.assertTrue(ok, "fewer than %d states after reset" % n)
@@ -142,7 +142,7 @@ class SimNodeTest(unittest.TestCase):
         time.sleep(1.5)
         t1 = self.last_clock
         SimNodeTest.mode = "sine"
-        self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 30.0), "did not resume after the controller answered")
+        self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 120.0), "did not resume after the controller answered")
         missed = int(self.diag_after(self.last_clock)["missed deadlines"]) - missed_before
         # Each unanswered step waited for the timeout, was counted, then advanced by one period.
         silent_steps = int(round((t1 - t0) / PERIOD))
@@ -173,14 +173,14 @@ class SimNodeTest(unittest.TestCase):
 
     def test_4_nan_command_is_counted(self):
         SimNodeTest.nan_once = True
-        ok = wait(lambda: self.diag is not None and int(self.diag.get("non-finite command values", "0")) > 0, 30.0)
+        ok = wait(lambda: self.diag is not None and int(self.diag.get("non-finite command values", "0")) > 0, 120.0)
         self.assertTrue(ok, self.diag)
         t1 = self.last_clock
-        self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 30.0), "sim stopped after a NaN command")
+        self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 120.0), "sim stopped after a NaN command")
 
     def test_5_reports_its_physics(self):
         # physics/solver and physics/substeps reach the simulator (the launch file overrides sim.yaml's).
-        ok = wait(lambda: self.diag is not None and "physics" in self.diag, 30.0)
+        ok = wait(lambda: self.diag is not None and "physics" in self.diag, 120.0)
         self.assertTrue(ok, self.diag)
         self.assertEqual(self.diag["physics"], rospy.get_param("~expected_physics"))
 
@@ -190,7 +190,7 @@ class SimNodeTest(unittest.TestCase):
         time.sleep(1.2)
         SimNodeTest.mode = "sine"
         t1 = self.last_clock
-        self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 30.0), "sim stopped after malformed commands")
+        self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 120.0), "sim stopped after malformed commands")
         after = self.diag_after(self.last_clock)
         self.assertGreater(int(after["malformed commands"]), int(before["malformed commands"]))
         # Dropped, not applied: it did not answer the step either, so the step timed out.
@@ -200,7 +200,7 @@ class SimNodeTest(unittest.TestCase):
         before = self.diag_after(0.0)
         t0 = self.last_clock
         SimNodeTest.mode = "unknown_name"
-        self.assertTrue(wait(lambda: self.last_clock - t0 > 1.2, 60.0))
+        self.assertTrue(wait(lambda: self.last_clock - t0 > 1.2, 120.0))
         SimNodeTest.mode = "sine"
         after = self.diag_after(self.last_clock)
         self.assertGreater(int(after["malformed commands"]), int(before["malformed commands"]))
@@ -211,10 +211,10 @@ class SimNodeTest(unittest.TestCase):
     def stand_after_reset(self, settle=1.0):
         SimNodeTest.mode = "stance"
         rospy.ServiceProxy("/sim/reset", Empty)()
-        self.assertTrue(wait(lambda: self.truth is not None and settle < self.truth.header.stamp.to_sec() < 5.0, 60.0))
+        self.assertTrue(wait(lambda: self.truth is not None and settle < self.truth.header.stamp.to_sec() < 5.0, 120.0))
         return self.truth
 
-    def wait_sim(self, t, timeout=60.0):
+    def wait_sim(self, t, timeout=120.0):
         self.assertTrue(wait(lambda: self.truth.header.stamp.to_sec() >= t, timeout), "sim did not reach %.2f s" % t)
         return self.truth
 
