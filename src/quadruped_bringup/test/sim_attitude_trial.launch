@@ -24,9 +24,7 @@
   </include>
   <!-- Declared after the include, so these override sim.yaml and gait.yaml. -->
   <param name="sim_node/physics/seed" value="$(arg seed)"/>
-  <!-- The Python test node falls behind 303 Hz of ground truth on a loaded machine, and the socket then
-       holds seconds of stale samples (measured: a 1.2 s window for 6 s of command): 101 Hz is enough. -->
-  <param name="sim_node/ground_truth_rate" value="101.0"/>
+  <!-- Ground truth at every step here: the attitude test pairs /imu/data with /sim/ground_truth by stamp. -->
   <!-- The filter has to learn this offset at the first rest (the test stands 4 s before walking). -->
   <param if="$(arg uncalibrated)" name="sim_node/imu/gyro_bias_initial_std" value="0.02"/>
   <param name="gait_node/heading_correction" value="$(arg heading_correction)"/>
