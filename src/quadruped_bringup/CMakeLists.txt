@@ -9,9 +9,12 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/rosinstall.test)
-  # sim_node alone in lockstep (determinism, reset, services), and sim.launch headless.
+  # sim_node and its nodelet alone in lockstep (determinism, reset, services, commands), sim.launch headless,
+  # and sim.launch with the demo and the true attitude.
   add_rostest(test/sim_node.test)
+  add_rostest(test/sim_nodelet.test)
   add_rostest(test/sim_launch.test)
+  add_rostest(test/sim_launch_demo.test)
   # launch/attitude.launch on the simulated MPU-9250 register map.
   add_rostest(test/attitude_launch.test)
   # launch/loadcell.launch reading the Nano firmware in simavr (quadruped_loadcell's simavr test).
@@ -25,7 +28,7 @@ if(CATKIN_ENABLE_TESTING)
   # Closed-loop force following in the simulator (walker human model, follower + mux + gait, lockstep).
   add_rostest(test/sim_assist_walker.test)
   add_rostest(test/sim_assist_walker_proportional.test)
-  # Simulator walking trials (lockstep, fixed seed; sim + ik + gait), measured on /sim/ground_truth.
+  # Simulator walking trials (lockstep, fixed seed; sim + ik + gait + attitude), measured on /sim/ground_truth.
   foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope_long_stance
           stand_still turn_left_05 turn_right_05)
     add_rostest(test/sim_${trial}.test)
