@@ -78,7 +78,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(quadruped_description REQUIRED)
   set(DESC_DIR "${quadruped_description_SOURCE_PREFIX}")
   catkin_add_gtest(test_sim_core test/test_main.cpp test/test_model.cpp test/test_servo_model.cpp test/test_simulator.cpp
-                   test/test_terrain.cpp)
+                   test/test_terrain.cpp test/test_human_model.cpp)
   target_compile_options(test_sim_core PRIVATE ${WARN})
   target_compile_definitions(test_sim_core PRIVATE URDF_PATH="${DESC_DIR}/urdf/quadruped.urdf"
                              STANCE_PATH="${DESC_DIR}/config/nominal_stance.yaml")

@@ -71,7 +71,8 @@ imu:
 loadcell:
   frame: loadcell_link
   rate: 80.0              # [Hz] HX711 output data rate (80 or 10); /loadcell/force publishes each new sample
-  noise_std: 0.05         # [N] white noise per sample
+  noise_std: 0.05         # [N] white noise per sample (force x and force y)
+  torque_noise_std: 0.005 # [N m] white noise per sample (torque z)
 
 # --- the worker's hand on the handle ---
 human:
@@ -86,6 +87,21 @@ human:
   ramp_time: 5.0          # [s] duration of the ramp
   step_times: []          # [s] steps profile: the speed changes to step_speeds[i] at step_times[i]
   step_speeds: []         # [m/s]
+  grip_stiffness: 5.0     # [N m/rad] rotational grip about the vertical: hand heading to handle heading
+  grip_damping: 0.5       # [N m s/rad] rotational grip damping
+  max_torque: 10.0        # [N m] the grip never twists harder
+  path: straight          # walker path: straight (the initial handle heading) | arc
+  turn_distance: 0.5      # [m] arc path: distance walked straight before the arc
+  turn_radius: 1.0        # [m] arc path: radius of the arc
+  turn_angle: 1.5707963268  # [rad] arc path: angle of the arc, > 0 turns left (counter-clockwise), 90 deg
+  button_release_time: -1.0  # [s] the worker releases the handle button (/loadcell/button false) and halts,
+                             #     the hand staying on the handle; < 0: never
+
+# --- what the robot carries: a uniform box rigidly on the trunk ---
+payload:
+  mass: 0.0               # [kg] 0: no payload
+  offset: [0.0, 0.0, 0.0]   # [m] box centre in base_link (the trials set it)
+  size: [0.10, 0.10, 0.05]  # [m] box edge lengths (its inertia)
 
 # --- ground ---
 terrain:

@@ -296,4 +296,16 @@ std::vector<Eigen::Isometry3d> RobotModel::forwardKinematics(const Eigen::Isomet
   }
   return poses;
 }
+void RobotModel::setInertial(int body, double mass, const Eigen::Vector3d& com, const Eigen::Matrix3d& inertia)
+{
+  if (body < 0 || static_cast<std::size_t>(body) >= bodies_.size())
+    throw std::invalid_argument("setInertial: no body " + std::to_string(body));
+  if (!std::isfinite(mass) || mass <= 0.0 || !com.allFinite() || !inertia.allFinite())
+    throw std::invalid_argument("setInertial: mass must be > 0, com and inertia finite (body " + bodies_[body].name +
+                                ")");
+  BodySpec& b = bodies_[body];
+  b.mass = mass;
+  b.com = com;
+  b.inertia = inertia;
+}
 }  // namespace quadruped_sim

@@ -99,26 +99,30 @@ LoadCellModel::LoadCellModel(const LoadCellConfig& c) : c_(c)
   if (!std::isfinite(c.rate) || c.rate <= 0.0)
     throw std::invalid_argument("loadcell/rate must be > 0");
   requireNonNegative(c.noise_std, "loadcell/noise_std");
+  requireNonNegative(c.torque_noise_std, "loadcell/torque_noise_std");
 }
 
 void LoadCellModel::reset()
 {
   n_.reset();
   next_sample_ = 0.0;
-  value_ = 0.0;
+  value_.setZero();
   fresh_ = false;
 }
 
-double LoadCellModel::update(double t, double true_force, Rng& rng)
+double LoadCellModel::update(double t, const Eigen::Vector3d& true_wrench, Rng& rng)
 {
   fresh_ = t + 1e-12 >= next_sample_;
   if (fresh_)
   {
-    value_ = true_force + c_.noise_std * n_(rng);
+    // Force x drawn first: the one-axis noise sequence of earlier trials is kept.
+    value_.x() = true_wrench.x() + c_.noise_std * n_(rng);
+    value_.y() = true_wrench.y() + c_.noise_std * n_(rng);
+    value_.z() = true_wrench.z() + c_.torque_noise_std * n_(rng);
     // Keep the sample grid fixed (no drift) but never schedule in the past after a long gap.
     next_sample_ = std::max(next_sample_ + 1.0 / c_.rate, t);
   }
-  return value_;
+  return value_.x();
 }
 
 }  // namespace quadruped_sim

@@ -50,7 +50,7 @@ Eigen::Vector3d vector3(const ros::NodeHandle& pnh, const std::string& name)
 const std::vector<std::string> kKnownParams = {"joint_names", "lockstep",   "lockstep_timeout", "real_time_factor",
                                                "world_frame", "base_frame", "physics/",         "contact/",
                                                "servo/",      "imu/",       "loadcell/",        "human/",
-                                               "terrain/",    "initial/",   "fall_tilt"};
+                                               "payload/",    "terrain/",   "initial/",         "fall_tilt"};
 }  // namespace
 
 SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queue)
@@ -99,6 +99,7 @@ SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queu
   imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data_raw", 10);
   mag_pub_ = nh_.advertise<sensor_msgs::MagneticField>("imu/mag", 10);
   force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("loadcell/force", 10);
+  button_pub_ = nh_.advertise<std_msgs::Bool>("loadcell/button", 10);
   truth_pub_ = nh_.advertise<nav_msgs::Odometry>("sim/ground_truth", 10);
   fallen_pub_ = nh_.advertise<std_msgs::Bool>("sim/fallen", 1, true);
   cmd_sub_ = nh_.subscribe("joint_commands", 10, &SimRos::onCommand, this, ros::TransportHints().tcpNoDelay());
@@ -220,6 +221,7 @@ SimConfig SimRos::readConfig(const RobotModel& model)
 
   req(pnh_, "loadcell/rate", c.loadcell.rate);
   req(pnh_, "loadcell/noise_std", c.loadcell.noise_std);
+  req(pnh_, "loadcell/torque_noise_std", c.loadcell.torque_noise_std);
   req(pnh_, "loadcell/frame", c.loadcell_frame);
 
   HumanConfig& h = c.human;
@@ -237,6 +239,20 @@ SimConfig SimRos::readConfig(const RobotModel& model)
   req(pnh_, "human/ramp_time", h.ramp_time);
   req(pnh_, "human/step_times", h.step_times);
   req(pnh_, "human/step_speeds", h.step_speeds);
+  req(pnh_, "human/grip_stiffness", h.grip_stiffness);
+  req(pnh_, "human/grip_damping", h.grip_damping);
+  req(pnh_, "human/max_torque", h.max_torque);
+  std::string path;
+  req(pnh_, "human/path", path);
+  h.path = HumanConfig::parsePath(path);
+  req(pnh_, "human/turn_distance", h.turn_distance);
+  req(pnh_, "human/turn_radius", h.turn_radius);
+  req(pnh_, "human/turn_angle", h.turn_angle);
+  req(pnh_, "human/button_release_time", h.button_release_time);
+
+  req(pnh_, "payload/mass", c.payload.mass);
+  c.payload.offset = vector3(pnh_, "payload/offset");
+  c.payload.size = vector3(pnh_, "payload/size");
 
   InitialState& in = c.initial;
   req(pnh_, "initial/x", in.x);
@@ -301,8 +317,15 @@ void SimRos::publish(const ros::Time& stamp)
     geometry_msgs::WrenchStampedPtr force(new geometry_msgs::WrenchStamped);
     force->header.stamp = stamp;
     force->header.frame_id = sim_->config().loadcell_frame;
-    force->wrench.force.x = sim_->loadcellForce();
+    const Eigen::Vector3d& w = sim_->loadcellWrench();
+    force->wrench.force.x = w.x();
+    force->wrench.force.y = w.y();
+    force->wrench.torque.z = w.z();
     force_pub_.publish(force);
+    // Like loadcell_bridge: the button state with every sample.
+    std_msgs::BoolPtr button(new std_msgs::Bool);
+    button->data = sim_->buttonHeld();
+    button_pub_.publish(button);
   }
 
   const GroundTruth& g = sim_->groundTruth();

@@ -61,7 +61,7 @@ private:
   ros::Duration imu_stamp_offset_;  // subtracted from t_k for /imu/data_raw and /imu/mag
   std::string world_frame_, base_frame_;
   std::string physics_summary_;  // solver and step, for the diagnostics
-  ros::Publisher clock_pub_, joint_pub_, imu_pub_, mag_pub_, force_pub_, truth_pub_, fallen_pub_;
+  ros::Publisher clock_pub_, joint_pub_, imu_pub_, mag_pub_, force_pub_, button_pub_, truth_pub_, fallen_pub_;
   ros::Subscriber cmd_sub_;
   ros::ServiceServer reset_srv_, torque_srv_, wrench_srv_;
   std::vector<std::string> joint_names_;  // the simulator's joint order (/joint_states)

@@ -142,6 +142,7 @@ Simulator::Simulator(RobotModel model, Terrain terrain, SimConfig config)
   if (loadcell_frame_ < 0 || model_.frames()[loadcell_frame_].body != 0)
     throw std::invalid_argument("loadcell frame '" + config_.loadcell_frame + "' is not a frame on the root link");
 
+  addPayload();
   ext_torque_.assign(n, 0.0);
   q_true_.assign(n, 0.0);
   q_meas_.assign(n, 0.0);
@@ -379,6 +380,35 @@ void Simulator::buildRobot(const Eigen::Isometry3d& root)
     dJointSetFixed(o.weld);
 }
 
+// The payload box joins the trunk's mass (ODE dMassAdd), re-centred so body 0's origin stays at the combined
+// centre of mass (ODE requires it); the model's com then places base_link correctly everywhere.
+void Simulator::addPayload()
+{
+  const PayloadConfig& pl = config_.payload;
+  quadruped_common::requireNonNegative(pl.mass, "payload/mass");
+  if (!pl.offset.allFinite())
+    throw std::invalid_argument("payload/offset must be finite");
+  for (int k = 0; k < 3; ++k)
+    requirePositive(pl.size[k], "payload/size");
+  if (pl.mass == 0.0)
+    return;
+  const BodySpec& b = model_.bodies()[0];
+  dMass trunk, box;
+  dMassSetParameters(&trunk, b.mass, 0, 0, 0, b.inertia(0, 0), b.inertia(1, 1), b.inertia(2, 2), b.inertia(0, 1),
+                     b.inertia(0, 2), b.inertia(1, 2));
+  dMassTranslate(&trunk, b.com.x(), b.com.y(), b.com.z());  // now about the link origin
+  dMassSetBoxTotal(&box, pl.mass, pl.size.x(), pl.size.y(), pl.size.z());
+  dMassTranslate(&box, pl.offset.x(), pl.offset.y(), pl.offset.z());
+  dMassAdd(&trunk, &box);
+  const Eigen::Vector3d com(trunk.c[0], trunk.c[1], trunk.c[2]);
+  dMassTranslate(&trunk, -com.x(), -com.y(), -com.z());  // inertia about the combined com
+  Eigen::Matrix3d inertia;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      inertia(r, c) = trunk.I[4 * r + c];
+  model_.setInertial(0, trunk.mass, com, inertia);
+}
+
 void Simulator::reset()
 {
   destroy();
@@ -392,14 +422,14 @@ void Simulator::reset()
   wrench_torque_.setZero();
   wrench_start_ns_ = 0;
   wrench_end_ns_ = 0;
-  handle_force_ = 0.0;
+  handle_wrench_.setZero();
   fallen_ = trunk_contact_ = false;
   max_penetration_ = 0.0;
   counters_ = SimCounters();
   imu_model_.reset(rng_);
   loadcell_model_.reset();
   const Eigen::Isometry3d lc = framePose(loadcell_frame_);
-  human_.reset(lc.translation());
+  human_.reset(lc.translation(), std::atan2(lc.linear()(1, 0), lc.linear()(0, 0)));
   imu_vel_prev_.setZero();
   sense(1e-9 * config_.physics.control_period_ns);
 }
@@ -481,23 +511,24 @@ void Simulator::substep(double t, double dt)
     dBodyAddForce(o.bodies[0], wrench_force_.x(), wrench_force_.y(), wrench_force_.z());
     dBodyAddTorque(o.bodies[0], wrench_torque_.x(), wrench_torque_.y(), wrench_torque_.z());
   }
-  // Human at the handle: force at the load-cell point.
+  // Human at the handle: planar wrench at the load-cell point.
   if (config_.human.mode != HumanConfig::Mode::kOff)
   {
     const Eigen::Isometry3d lc = framePose(loadcell_frame_);
+    const Eigen::Vector3d p = lc.translation();
     dVector3 v;
-    dBodyGetPointVel(o.bodies[0], lc.translation().x(), lc.translation().y(), lc.translation().z(), v);
-    Eigen::Vector3d fwd = lc.linear().col(0);
-    fwd.z() = 0.0;
-    fwd = fwd.norm() > 1e-6 ? Eigen::Vector3d(fwd.normalized()) : Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d f = human_.update(t, dt, lc.translation(), vec(v), fwd, lc.linear().col(0));
-    dBodyAddForceAtPos(o.bodies[0], f.x(), f.y(), f.z(), lc.translation().x(), lc.translation().y(),
-                       lc.translation().z());
-    handle_force_ = f.dot(lc.linear().col(0));
+    dBodyGetPointVel(o.bodies[0], p.x(), p.y(), p.z(), v);
+    const Eigen::Matrix3d& r = lc.linear();
+    const double yaw = std::atan2(r(1, 0), r(0, 0));
+    const double yaw_rate = dBodyGetAngularVel(o.bodies[0])[2];
+    const HandWrench w = human_.update(t, dt, p, yaw, vec(v), yaw_rate, r.col(0));
+    dBodyAddForceAtPos(o.bodies[0], w.force.x(), w.force.y(), w.force.z(), p.x(), p.y(), p.z());
+    dBodyAddTorque(o.bodies[0], 0.0, 0.0, w.torque_z);
+    handle_wrench_ = Eigen::Vector3d(w.force.dot(r.col(0)), w.force.dot(r.col(1)), w.torque_z * r(2, 2));
   }
   else
   {
-    handle_force_ = 0.0;
+    handle_wrench_.setZero();
   }
   o.trunk_contact = false;
   o.max_penetration = 0.0;
@@ -583,7 +614,7 @@ void Simulator::sense(double dt)
   const Eigen::Vector3d g(0.0, 0.0, -config_.physics.gravity);
   const Eigen::Matrix3d world_to_imu = imu.linear().transpose();
   imu_model_.update(dt, world_to_imu * w, world_to_imu * (acc - g), world_to_imu, rng_);
-  loadcell_model_.update(time(), handle_force_, rng_);
+  loadcell_model_.update(time(), handle_wrench_, rng_);
 }
 
 double Simulator::imuGyroStd() const

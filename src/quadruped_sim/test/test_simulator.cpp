@@ -419,6 +419,81 @@ TEST(Human, WalkerPushesThroughTheSpring)
   EXPECT_NEAR(sim.loadcellForce(), 20.0, 0.5);
 }
 
+TEST(Human, ArcWalkerPullsSidewaysAndTwistsTheHandle)
+{
+  SimConfig c = airConfig();
+  c.human.mode = HumanConfig::Mode::kWalker;
+  c.human.path = HumanConfig::Path::kArc;
+  c.human.turn_distance = 0.0;
+  c.human.turn_radius = 0.5;
+  c.human.turn_angle = M_PI / 2;
+  c.human.start_time = 0.5;
+  c.human.speed = 0.1;
+  c.human.damping = 0.0;
+  c.human.grip_damping = 0.0;
+  c.human.button_release_time = 1.2;
+  c.loadcell.noise_std = 0.0;
+  c.loadcell.torque_noise_std = 0.0;
+  Simulator sim(model(), Terrain(TerrainConfig()), c);
+  EXPECT_TRUE(sim.buttonHeld());
+  while (sim.time() < 1.5)
+    sim.step();
+  // Welded base, 0.1 m of a 0.5 m left arc: the hand is ahead and to the left, turned by 0.2 rad.
+  const Eigen::Vector3d w = sim.trueHandleWrench();
+  EXPECT_NEAR(sim.handHeading(), 0.2, 0.005);
+  EXPECT_NEAR(w.z(), c.human.grip_stiffness * 0.2, 0.03);
+  EXPECT_NEAR(w.x(), c.human.stiffness * 0.5 * std::sin(0.2), 0.5);
+  EXPECT_NEAR(w.y(), c.human.stiffness * 0.5 * (1.0 - std::cos(0.2)), 0.5);
+  EXPECT_GT(w.y(), 1.0);
+  // The load cell holds the wrench of its last sample (80 Hz): close to the true one.
+  EXPECT_NEAR(sim.loadcellWrench().x(), w.x(), 0.5);
+  EXPECT_NEAR(sim.loadcellWrench().y(), w.y(), 0.5);
+  EXPECT_NEAR(sim.loadcellWrench().z(), w.z(), 0.05);
+  EXPECT_FALSE(sim.buttonHeld());  // released at 1.2 s
+}
+
+TEST(Payload, AddsMassAtItsOffsetAndKeepsTheBasePose)
+{
+  SimConfig c = standingConfig(model());
+  Simulator plain(model(), Terrain(TerrainConfig()), c);
+  c.payload.mass = 1.0;
+  c.payload.offset = Eigen::Vector3d(0.05, 0.0, 0.05);
+  Simulator loaded(model(), Terrain(TerrainConfig()), c);
+  const auto& b0 = model().bodies()[0];
+  const auto& b1 = loaded.model().bodies()[0];
+  EXPECT_NEAR(loaded.model().totalMass(), model().totalMass() + 1.0, 1e-12);
+  const Eigen::Vector3d com = (b0.mass * b0.com + 1.0 * c.payload.offset) / (b0.mass + 1.0);
+  EXPECT_NEAR((b1.com - com).norm(), 0.0, 1e-12);
+  // Inertia about the combined com: the box's own plus both parallel-axis terms (about x here).
+  const double box_ixx = 1.0 / 12.0 * (0.10 * 0.10 + 0.05 * 0.05);
+  const Eigen::Vector3d d0 = b0.com - com, d1 = c.payload.offset - com;
+  const double ixx = b0.inertia(0, 0) + b0.mass * (d0.y() * d0.y() + d0.z() * d0.z()) + box_ixx +
+                     1.0 * (d1.y() * d1.y() + d1.z() * d1.z());
+  EXPECT_NEAR(b1.inertia(0, 0), ixx, 1e-12);
+  // base_link starts at the same pose: the body origin moved with the com, the link frame did not.
+  EXPECT_NEAR((loaded.groundTruth().pose.translation() - plain.groundTruth().pose.translation()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((loaded.linkPose(0).translation() - plain.linkPose(0).translation()).norm(), 0.0, 1e-9);
+  const std::vector<double> cmd = stance(model());
+  for (int k = 0; k < static_cast<int>(2.0 / 0.0033); ++k)
+  {
+    plain.setCommand(cmd);
+    plain.step();
+    loaded.setCommand(cmd);
+    loaded.step();
+  }
+  const double z_plain = plain.groundTruth().pose.translation().z();
+  const double z_loaded = loaded.groundTruth().pose.translation().z();
+  std::printf("payload 1 kg: standing height %.4f m (without %.4f m)\n", z_loaded, z_plain);
+  EXPECT_FALSE(loaded.fallen());
+  EXPECT_LT(z_loaded, z_plain);  // the compliant servos sag under the extra weight
+  EXPECT_NEAR(z_loaded, 0.15, 0.01);
+  c.payload.size = Eigen::Vector3d(0.1, 0.0, 0.1);
+  EXPECT_THROW(Simulator(model(), Terrain(TerrainConfig()), c), std::invalid_argument);
+  c.payload.size = Eigen::Vector3d(0.1, 0.1, 0.1);
+  c.payload.mass = -1.0;
+  EXPECT_THROW(Simulator(model(), Terrain(TerrainConfig()), c), std::invalid_argument);
+}
+
 TEST(Human, SpeedProfiles)
 {
   HumanConfig c;

@@ -82,6 +82,9 @@ public:
     return frames_;
   }
   double totalMass() const;
+  // Replace a body's inertial (mass [kg], com in the link frame [m], inertia about the com [kg m^2]), e.g. to
+  // add a payload. Throws std::invalid_argument on a bad body index, mass or inertia.
+  void setInertial(int body, double mass, const Eigen::Vector3d& com, const Eigen::Matrix3d& inertia);
   int bodyIndex(const std::string& link) const;  // -1 if not a body
   int jointIndex(const std::string& joint) const;
   int frameIndex(const std::string& frame) const;

@@ -73,11 +73,13 @@ private:
   ImuSample out_;
 };
 
-// One-axis load cell behind an HX711: sample-and-hold at `rate` with white noise.
+// Load cell behind an HX711: sample-and-hold at `rate` with white noise. It reports the handle's planar
+// wrench in loadcell_link (force x, force y, torque z); the real one-axis cell measures force x only.
 struct LoadCellConfig
 {
-  double rate = 80.0;       // [Hz] HX711 output data rate (80 or 10)
-  double noise_std = 0.05;  // [N]
+  double rate = 80.0;               // [Hz] HX711 output data rate (80 or 10)
+  double noise_std = 0.05;          // [N] force channels
+  double torque_noise_std = 0.005;  // [N m] torque z channel
 };
 
 class LoadCellModel
@@ -85,9 +87,15 @@ class LoadCellModel
 public:
   explicit LoadCellModel(const LoadCellConfig& config);
   void reset();
-  // Advance to time t [s] with the true force [N]; returns the held reading.
-  double update(double t, double true_force, Rng& rng);
+  // Advance to time t [s] with the true wrench (force x [N], force y [N], torque z [N m]) in loadcell_link;
+  // returns the held force x reading.
+  double update(double t, const Eigen::Vector3d& true_wrench, Rng& rng);
   double value() const
+  {
+    return value_.x();
+  }
+  // Held (force x, force y, torque z).
+  const Eigen::Vector3d& wrench() const
   {
     return value_;
   }
@@ -101,7 +109,7 @@ private:
   LoadCellConfig c_;
   std::normal_distribution<double> n_{0.0, 1.0};
   double next_sample_ = 0.0;
-  double value_ = 0.0;
+  Eigen::Vector3d value_ = Eigen::Vector3d::Zero();
   bool fresh_ = false;
 };
 

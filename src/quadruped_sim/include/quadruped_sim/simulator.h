@@ -55,6 +55,14 @@ struct InitialState
   bool fix_base = false;       // base_link welded to the world (servo tests, bench)
 };
 
+// What the robot carries: a uniform box rigidly on the trunk (base_link). Defaults: nothing.
+struct PayloadConfig
+{
+  double mass = 0.0;                                         // [kg] 0: no payload
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();          // [m] box centre in base_link
+  Eigen::Vector3d size = Eigen::Vector3d(0.10, 0.10, 0.05);  // [m] box edge lengths (its inertia)
+};
+
 struct SimConfig
 {
   PhysicsConfig physics;
@@ -62,6 +70,7 @@ struct SimConfig
   ImuConfig imu;
   LoadCellConfig loadcell;
   HumanConfig human;
+  PayloadConfig payload;
   InitialState initial;
   double fall_tilt = 1.0471975511965976;  // [rad] tilt beyond which the robot counts as fallen
   std::string imu_frame = "imu_link";
@@ -188,9 +197,28 @@ public:
   {
     return imu_model_.magFresh();
   }
+  // Held load-cell wrench (force x [N], force y [N], torque z [N m]) in loadcell_link.
+  const Eigen::Vector3d& loadcellWrench() const
+  {
+    return loadcell_model_.wrench();
+  }
   double trueHandleForce() const
   {
-    return handle_force_;
+    return handle_wrench_.x();
+  }
+  // True wrench of the hand on the handle (force x, force y, torque z) in loadcell_link.
+  const Eigen::Vector3d& trueHandleWrench() const
+  {
+    return handle_wrench_;
+  }
+  // The worker holds the handle's dead-man button.
+  bool buttonHeld() const
+  {
+    return human_.buttonHeld(time());
+  }
+  double handHeading() const
+  {
+    return human_.handHeading();
   }
   const Eigen::Vector3d& handPosition() const
   {
@@ -238,6 +266,7 @@ private:
   Eigen::Isometry3d initialRootPose() const;
   void buildRobot(const Eigen::Isometry3d& root);
   void destroy();
+  void addPayload();
   void servoUpdate();
   void substep(double t, double dt);
   void worldStep(double dt);
@@ -261,7 +290,7 @@ private:
   Eigen::Vector3d wrench_torque_ = Eigen::Vector3d::Zero();
   std::int64_t wrench_start_ns_ = 0;
   std::int64_t wrench_end_ns_ = 0;
-  double handle_force_ = 0.0;
+  Eigen::Vector3d handle_wrench_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d imu_vel_prev_ = Eigen::Vector3d::Zero();
   GroundTruth truth_;
   bool fallen_ = false;

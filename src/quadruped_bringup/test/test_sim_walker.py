@@ -1,0 +1,246 @@
+#!/usr/bin/env python3
+"""Simulator trial of force following: the walker human model walks its own path (straight or an arc)
+with a speed profile and holds the handle through a spring-damper and a rotational grip; the robot
+(force_follower -> command_mux -> gait) must follow it. Measured on /sim/ground_truth, /loadcell/force and
+/cmd_vel in sim time; prints the figures (speed, handle force peak/mean/RMS deviation, command ripple,
+body-speed ripple, settling times, path deviation, stop time).
+
+Parameters (private):
+  walker_speed  [m/s] the walker's speed in the measured window (as given to sim_node)
+  start_time    [s] sim time the walker starts
+  settle        [s] after the start, before measuring (default 6)
+  duration      [s] measured window (default 8)
+  speed_tol     relative tolerance of the robot's mean speed (default 0.1)
+  steps         [[t, v], ...] the walker's speed steps: settling time of each (band settle_band)
+  settle_band   [m/s] settled: the one-gait-period mean speed stays within this of the new speed (0.015)
+  max_settling  [s] every step settles within this (default 3)
+  arc           [turn_distance, radius, angle] the walker's arc: the handle must stay within path_tol
+  path_tol      [m] (default 0.15)
+  handle_offset [x, y] loadcell_link in base_link (URDF loadcell_joint)
+  release_time  [s] the worker releases the button: the command must be zero within max_stop
+  max_stop      [s] (default 0.5)
+  max_cmd_ripple, min_cmd_ripple [m/s] bounds of the std of /cmd_vel linear.x in the window (optional)
+  max_force_dev, min_force_dev [N] bounds of the RMS deviation of force.x in the window (optional)
+"""
+import bisect
+import math
+import threading
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Twist, WrenchStamped
+from nav_msgs.msg import Odometry
+from quadruped_msgs.msg import GaitState
+from std_msgs.msg import Bool, String
+
+GAIT_PERIOD = 0.5  # [s] Table 1's T: speeds are averaged over one period to remove the trot sway
+
+
+def mean_std(values):
+    if not values:
+        return 0.0, 0.0
+    m = sum(values) / len(values)
+    return m, math.sqrt(sum((v - m) ** 2 for v in values) / len(values))
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def path_points(origin, heading, arc, length, ds=0.002):
+    """The walker's path (as HumanModel::pathPoint), sampled every ds up to length."""
+    d, r, a = arc
+    sign = 1.0 if a >= 0.0 else -1.0
+    ux, uy = math.cos(heading), math.sin(heading)
+    cx, cy = origin[0] + d * ux - sign * r * uy, origin[1] + d * uy + sign * r * ux
+    pts = []
+    s = 0.0
+    while s <= length:
+        if s <= d:
+            pts.append((origin[0] + s * ux, origin[1] + s * uy))
+        else:
+            phi = sign * min(s - d, r * abs(a)) / r
+            h = heading + phi
+            # centre to the point: the start offset (sign r (sin h0, -cos h0)) rotated by phi
+            px, py = cx + sign * r * math.sin(h), cy - sign * r * math.cos(h)
+            after = s - d - r * abs(a)
+            if after > 0.0:
+                px, py = px + after * math.cos(h), py + after * math.sin(h)
+            pts.append((px, py))
+        s += ds
+    return pts
+
+
+class SimFollow(unittest.TestCase):
+    def setUp(self):
+        self.lock = threading.Lock()
+        self.truth = []  # (t, x, y, yaw, body vx)
+        self.forces = []  # (t, fx, fy, tz)
+        self.cmds = []  # (sim time of arrival, vx)
+        self.active = set()
+        self.fallen = False
+        self.start = rospy.get_param("~start_time")
+        self.mode_at_start = None
+        rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=1000)
+        rospy.Subscriber("loadcell/force", WrenchStamped, self.on_force, queue_size=1000)
+        rospy.Subscriber("cmd_vel", Twist, self.on_cmd, queue_size=1000)
+        rospy.Subscriber("mux/active", String, self.on_active)
+        rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
+        rospy.Subscriber("gait/state", GaitState, self.on_gait)
+
+    def on_truth(self, msg):
+        p = msg.pose.pose.position
+        with self.lock:
+            self.truth.append((msg.header.stamp.to_sec(), p.x, p.y, yaw_of(msg.pose.pose.orientation),
+                               msg.twist.twist.linear.x))
+
+    def on_force(self, msg):
+        w = msg.wrench
+        with self.lock:
+            self.forces.append((msg.header.stamp.to_sec(), w.force.x, w.force.y, w.torque.z))
+
+    def on_cmd(self, msg):
+        with self.lock:
+            self.cmds.append((rospy.get_time(), msg.linear.x))
+
+    def on_active(self, msg):
+        self.active.add(msg.data)
+
+    def on_gait(self, msg):
+        if self.mode_at_start is None and msg.header.stamp.to_sec() >= self.start:
+            self.mode_at_start = msg.mode
+
+    def on_fallen(self, msg):
+        self.fallen = self.fallen or msg.data
+
+    def period_speed(self, truth, times, t):
+        """Mean horizontal speed [m/s] over the gait period centred on t (path length of 0.05 s chords)."""
+        i0 = bisect.bisect_left(times, t - 0.5 * GAIT_PERIOD)
+        i1 = bisect.bisect_right(times, t + 0.5 * GAIT_PERIOD) - 1
+        if i1 <= i0:
+            return float("nan")
+        idx = list(range(i0, i1, 15)) + [i1]  # every ~50 ms (3.3 ms samples)
+        length = sum(math.hypot(truth[b][1] - truth[a][1], truth[b][2] - truth[a][2]) for a, b in zip(idx, idx[1:]))
+        return length / (truth[i1][0] - truth[i0][0])
+
+    def test_follow(self):
+        name = rospy.get_param("~name", "sim_walker")
+        v_walk = rospy.get_param("~walker_speed")
+        start = self.start
+        settle = rospy.get_param("~settle", 6.0)
+        duration = rospy.get_param("~duration", 8.0)
+        tol = rospy.get_param("~speed_tol", 0.1)
+        steps = rospy.get_param("~steps", [])
+        arc = rospy.get_param("~arc", [])
+        release = rospy.get_param("~release_time", -1.0)
+        t0, t1 = start + settle, start + settle + duration
+        t_end = t1 + (1.5 if release >= 0.0 else 0.0)
+        while not rospy.is_shutdown():
+            with self.lock:
+                if self.truth and self.truth[-1][0] >= t_end:
+                    break
+            rospy.sleep(0.1)
+        with self.lock:
+            truth = list(self.truth)
+            forces = list(self.forces)
+            cmds = list(self.cmds)
+        times = [s[0] for s in truth]
+        window = [s for s in truth if t0 <= s[0] <= t1]
+        self.assertGreater(len(window), 100, "too few ground-truth samples in the window")
+        # Mean speed along the robot's own path (chords every gait period: the trot sway cancels).
+        marks = [t0 + k * GAIT_PERIOD for k in range(int(duration / GAIT_PERIOD) + 1)]
+        pts = [truth[min(bisect.bisect_left(times, m), len(truth) - 1)] for m in marks]
+        v = sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(pts, pts[1:])) / (pts[-1][0] - pts[0][0])
+        fx = [f[1] for f in forces if t0 <= f[0] <= t1]
+        f_mean, f_dev = mean_std(fx)
+        f_peak = max(math.hypot(f[1], f[2]) for f in forces if start <= f[0] <= t1)
+        c_mean, c_ripple = mean_std([c for t, c in cmds if t0 <= t <= t1])
+        b_mean, b_ripple = mean_std([s[4] for s in window])
+        print("%s: walker %.3f m/s, robot %.3f m/s (%+.1f %%); handle force.x mean %.2f N, RMS deviation %.2f N, "
+              "peak |f| %.2f N; /cmd_vel vx %.4f m/s, ripple (std) %.4f m/s; body vx %.4f m/s, ripple (std) "
+              "%.4f m/s; mux inputs %s" % (name, v_walk, v, 100.0 * (v / v_walk - 1.0), f_mean, f_dev, f_peak,
+                                           c_mean, c_ripple, b_mean, b_ripple, sorted(self.active)))
+        self.assertIn(self.mode_at_start, ("standing", "walking"),
+                      "the gait was not standing when the walker started (nodes up too late?)")
+        self.assertFalse(self.fallen, "the robot fell")
+        self.assertIn("follower", self.active)
+        self.assertAlmostEqual(v, v_walk, delta=tol * v_walk)
+        self.assertGreater(f_mean, 1.0)
+        self.assertLess(f_mean, 50.0)
+        self.check_bounds(c_ripple, "cmd_ripple", "m/s")
+        self.check_bounds(f_dev, "force_dev", "N")
+        if steps:
+            self.check_steps(name, truth, times, steps, t1)
+        if arc:
+            self.check_arc(name, truth, arc, t1)
+        if release >= 0.0:
+            self.check_release(name, truth, times, forces, cmds, release)
+
+    def check_bounds(self, value, key, unit):
+        hi = rospy.get_param("~max_" + key, None)
+        lo = rospy.get_param("~min_" + key, None)
+        if hi is not None:
+            self.assertLess(value, hi, "%s %.4f %s not below %.4f" % (key, value, unit, hi))
+        if lo is not None:
+            self.assertGreater(value, lo, "%s %.4f %s not above %.4f" % (key, value, unit, lo))
+
+    def check_steps(self, name, truth, times, steps, t_end):
+        band = rospy.get_param("~settle_band", 0.015)
+        max_settling = rospy.get_param("~max_settling", 3.0)
+        for k, (ts, vs) in enumerate(steps):
+            te = steps[k + 1][0] if k + 1 < len(steps) else t_end
+            grid = [ts + 0.05 * i for i in range(int((te - ts - 0.5 * GAIT_PERIOD) / 0.05) + 1)]
+            speeds = [self.period_speed(truth, times, t) for t in grid]
+            settled = None
+            for i in range(len(grid)):
+                if all(abs(s - vs) <= band for s in speeds[i:]):
+                    settled = grid[i] - ts
+                    break
+            print("%s: step to %.2f m/s at %.1f s: settling time %s (band +-%.3f m/s, one-period mean speed)" %
+                  (name, vs, ts, "%.2f s" % settled if settled is not None else "none", band))
+            if k == 0:
+                continue  # the first step starts from standing: speed-up is not a step response of walking
+            self.assertIsNotNone(settled, "step %d never settled" % k)
+            self.assertLess(settled, max_settling)
+
+    def check_arc(self, name, truth, arc, t_end):
+        ox, oy = rospy.get_param("~handle_offset")
+        # The path starts where the handle was at t = 0 (HumanModel::reset), heading along it.
+        x0, y0, yaw0 = truth[0][1], truth[0][2], truth[0][3]
+        origin = (x0 + math.cos(yaw0) * ox - math.sin(yaw0) * oy, y0 + math.sin(yaw0) * ox + math.cos(yaw0) * oy)
+        pts = path_points(origin, yaw0, arc, arc[0] + arc[1] * abs(arc[2]) + 1.0)
+        worst = 0.0
+        for s in truth[::10]:
+            if s[0] < self.start or s[0] > t_end:
+                continue
+            hx = s[1] + math.cos(s[3]) * ox - math.sin(s[3]) * oy
+            hy = s[2] + math.sin(s[3]) * ox + math.cos(s[3]) * oy
+            worst = max(worst, min(math.hypot(hx - px, hy - py) for px, py in pts))
+        turned = math.degrees(truth[-1][3] - yaw0)
+        print("%s: handle within %.3f m of the hand's path (arc radius %.2f m, %.0f deg); robot turned %.1f deg" %
+              (name, worst, arc[1], math.degrees(arc[2]), turned))
+        self.assertLess(worst, rospy.get_param("~path_tol", 0.15))
+        self.assertAlmostEqual(turned, math.degrees(arc[2]), delta=20.0)
+
+    def check_release(self, name, truth, times, forces, cmds, release):
+        max_stop = rospy.get_param("~max_stop", 0.5)
+        zero = [t for t, c in cmds if t >= release and abs(c) < 1e-6]
+        t_zero = zero[0] - release if zero else float("inf")
+        moving_after = [c for t, c in cmds if t >= release + max_stop and abs(c) >= 1e-6]
+        # Still pushing when released: the stop is the button's doing, not the dead-band's.
+        f_after, _ = mean_std([f[1] for f in forces if release <= f[0] <= release + max_stop])
+        v_before = self.period_speed(truth, times, release - 0.5 * GAIT_PERIOD)
+        v_after = self.period_speed(truth, times, release + max_stop + 0.5 * GAIT_PERIOD)
+        print("%s: button released at %.1f s: /cmd_vel zero after %.3f s, push %.2f N meanwhile; body speed %.3f "
+              "m/s before, %.3f m/s over the gait period from release + %.1f s" %
+              (name, release, t_zero, f_after, v_before, v_after, max_stop))
+        self.assertLess(t_zero, max_stop)
+        self.assertEqual(moving_after, [], "non-zero commands after the stop")
+        self.assertGreater(f_after, 1.5)
+        self.assertLess(v_after, rospy.get_param("~max_speed_after_stop", 0.03))
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_sim_follow")
+    rostest.rosrun("quadruped_bringup", "sim_walker", SimFollow)
