@@ -438,12 +438,14 @@ TEST(Human, ArcWalkerPullsSidewaysAndTwistsTheHandle)
   EXPECT_TRUE(sim.buttonHeld());
   while (sim.time() < 1.5)
     sim.step();
-  // Welded base, 0.1 m of a 0.5 m left arc: the hand is ahead and to the left, turned by 0.2 rad.
+  // Welded base; walked 0.5-1.2 s (halted at the release): 0.07 m of a 0.5 m left arc, so the hand is ahead
+  // and to the left, turned by 0.14 rad.
   const Eigen::Vector3d w = sim.trueHandleWrench();
-  EXPECT_NEAR(sim.handHeading(), 0.2, 0.005);
-  EXPECT_NEAR(w.z(), c.human.grip_stiffness * 0.2, 0.03);
-  EXPECT_NEAR(w.x(), c.human.stiffness * 0.5 * std::sin(0.2), 0.5);
-  EXPECT_NEAR(w.y(), c.human.stiffness * 0.5 * (1.0 - std::cos(0.2)), 0.5);
+  const double phi = 0.07 / 0.5;
+  EXPECT_NEAR(sim.handHeading(), phi, 0.005);
+  EXPECT_NEAR(w.z(), c.human.grip_stiffness * phi, 0.03);
+  EXPECT_NEAR(w.x(), c.human.stiffness * 0.5 * std::sin(phi), 0.5);
+  EXPECT_NEAR(w.y(), c.human.stiffness * 0.5 * (1.0 - std::cos(phi)), 0.5);
   EXPECT_GT(w.y(), 1.0);
   // The load cell holds the wrench of its last sample (80 Hz): close to the true one.
   EXPECT_NEAR(sim.loadcellWrench().x(), w.x(), 0.5);
