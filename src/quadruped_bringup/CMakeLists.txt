@@ -31,6 +31,8 @@ if(CATKIN_ENABLE_TESTING)
   # Walker trials of issue 10 (sim_walker_trial.launch + test_sim_walker.py), measured before registering.
   add_rostest(test/sim_walker_button_release.test)
   add_rostest(test/sim_walker_constant_015.test)
+  add_rostest(test/sim_walker_planar_turn.test)
+  add_rostest(test/sim_walker_steps.test)
   # Simulator walking trials (lockstep, fixed seed; sim + ik + gait + attitude), measured on /sim/ground_truth.
   foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope_long_stance
           stand_still turn_left_05 turn_right_05)
