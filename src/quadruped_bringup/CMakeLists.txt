@@ -4,7 +4,8 @@ project(quadruped_bringup)
 find_package(catkin REQUIRED)
 catkin_package()
 
-install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# udev rules and the systemd unit are copied to /etc by hand (README "On the robot (UP board)").
+install(DIRECTORY config launch rviz systemd udev DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # record.launch's metadata node and replay.launch's path publisher.
 catkin_install_python(PROGRAMS scripts/record_metadata scripts/trial_paths DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -33,6 +34,8 @@ if(CATKIN_ENABLE_TESTING)
   # ik_node / its nodelet with ik.yaml (quadruped_ik's test_ik_node, built by quadruped_ik's tests).
   add_rostest(test/ik_node.test)
   add_rostest(test/ik_nodelet.test)
+  # robot.launch emulate:=true: the real drivers against sim_node's emulated bus and load cell.
+  add_rostest(test/robot_emulate.test)
   # Simulator walking trials (lockstep, fixed seed; sim + ik + gait + attitude), measured on /sim/ground_truth.
   foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope_long_stance
           stand_still turn_left_05 turn_right_05)

@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.10)
 project(quadruped_sim)
 
 find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet pluginlib
-                                        quadruped_common quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs)
+                                        quadruped_common quadruped_dynamixel quadruped_loadcell quadruped_msgs roscpp rosgraph_msgs sensor_msgs
+                                        std_msgs std_srvs)
 find_package(Eigen3 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -11,9 +12,9 @@ pkg_check_modules(ODE REQUIRED ode)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet quadruped_common quadruped_msgs roscpp
-                 rosgraph_msgs sensor_msgs std_msgs std_srvs
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_hardware
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nav_msgs nodelet quadruped_common quadruped_dynamixel
+                 quadruped_loadcell quadruped_msgs roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
   DEPENDS EIGEN3 urdfdom)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -29,10 +30,17 @@ target_compile_options(${PROJECT_NAME}_core PRIVATE ${WARN})
 target_link_libraries(${PROJECT_NAME}_core ${urdfdom_LIBRARIES} ${ODE_LIBRARIES} ${quadruped_common_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
+# ROS-free emulated hardware: the simulated servos on quadruped_dynamixel's bus emulator, the load cell as
+# lc_frame samples on a pty (sim_node ~servo_bus / ~loadcell_port).
+add_library(${PROJECT_NAME}_hardware src/emulated_hardware.cpp)
+target_compile_options(${PROJECT_NAME}_hardware PRIVATE ${WARN})
+target_link_libraries(${PROJECT_NAME}_hardware ${PROJECT_NAME}_core ${quadruped_dynamixel_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_hardware ${catkin_EXPORTED_TARGETS})
+
 # ROS wrapper (one class, SimRos) as a nodelet library; sim_node is a 5-line main around the same class.
 add_library(${PROJECT_NAME}_nodelet src/sim_nodelet.cpp src/sim_ros.cpp)
 target_compile_options(${PROJECT_NAME}_nodelet PRIVATE ${WARN})
-target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_hardware ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 
 add_executable(sim_node src/sim_node_main.cpp)
@@ -58,7 +66,7 @@ target_compile_options(solver_accuracy PRIVATE ${WARN})
 target_include_directories(solver_accuracy SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(solver_accuracy ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
 
-install(TARGETS echo_controller ode_reference ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet sim_benchmark sim_node
+install(TARGETS echo_controller ode_reference ${PROJECT_NAME}_core ${PROJECT_NAME}_hardware ${PROJECT_NAME}_nodelet sim_benchmark sim_node
                 solver_accuracy
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -78,12 +86,12 @@ if(CATKIN_ENABLE_TESTING)
   find_package(quadruped_description REQUIRED)
   set(DESC_DIR "${quadruped_description_SOURCE_PREFIX}")
   catkin_add_gtest(test_sim_core test/test_main.cpp test/test_model.cpp test/test_servo_model.cpp test/test_simulator.cpp
-                   test/test_terrain.cpp)
+                   test/test_terrain.cpp test/test_emulated_hardware.cpp)
   target_compile_options(test_sim_core PRIVATE ${WARN})
   target_compile_definitions(test_sim_core PRIVATE URDF_PATH="${DESC_DIR}/urdf/quadruped.urdf"
                              STANCE_PATH="${DESC_DIR}/config/nominal_stance.yaml")
   target_include_directories(test_sim_core SYSTEM PRIVATE ${kdl_parser_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS}
                              ${YAML_CPP_INCLUDE_DIR})
-  target_link_libraries(test_sim_core ${PROJECT_NAME}_core ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES}
+  target_link_libraries(test_sim_core ${PROJECT_NAME}_hardware ${PROJECT_NAME}_core ${kdl_parser_LIBRARIES} ${orocos_kdl_LIBRARIES}
                         ${YAML_CPP_LIBRARIES})
 endif()

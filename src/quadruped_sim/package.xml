@@ -22,6 +22,8 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>quadruped_common</depend>
+  <depend>quadruped_dynamixel</depend>
+  <depend>quadruped_loadcell</depend>
   <depend>quadruped_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>

@@ -5,16 +5,22 @@
        On the robot (robot.launch includes this) bridge:=true also starts the load cell bridge; in the
        simulator (sim.launch assist:=true) bridge:=false: sim_node publishes /loadcell/force itself.
 
-       Arg bridge: the load cell bridge comes with the quadruped_loadcell package, as
-         <include file="$(find quadruped_bringup)/launch/loadcell.launch" if="$(arg bridge)"/>
-       which is wired in here when that launch file lands; until then bridge:=true starts no bridge. -->
+       bridge:=true includes launch/loadcell.launch (port, open_grace and manager passed on). -->
   <arg name="bridge" default="true" doc="start loadcell_bridge (launch/loadcell.launch) for the real load cell"/>
   <arg name="config" default="$(find quadruped_bringup)/config/assist.yaml" doc="follower and mux parameters"/>
   <arg name="mode" default="admittance" doc="force_follower mode: proportional (eq. 12), admittance, planar"/>
   <arg name="require_button" default="true" doc="motion only while /loadcell/button is held (false in sim)"/>
+  <arg name="loadcell_port" default="" doc="serial device of the Nano; empty: the port in loadcell.yaml"/>
+  <arg name="open_grace" default="" doc="[s] override of the bridge's open_grace; empty: loadcell.yaml's"/>
+  <arg name="manager" default="" doc="nodelet manager for the bridge; empty: its own process"/>
   <arg name="follower" default="true" doc="run force_follower"/>
   <arg name="mux" default="true" doc="run command_mux (publishes /cmd_vel)"/>
 
+  <include file="$(find quadruped_bringup)/launch/loadcell.launch" if="$(arg bridge)">
+    <arg name="port" value="$(arg loadcell_port)"/>
+    <arg name="open_grace" value="$(arg open_grace)"/>
+    <arg name="manager" value="$(arg manager)"/>
+  </include>
   <rosparam command="load" file="$(arg config)"/>
   <node name="force_follower" pkg="quadruped_assist" type="force_follower" output="screen" if="$(arg follower)">
     <param name="mode" value="$(arg mode)"/>

@@ -51,7 +51,7 @@ const std::vector<std::string> kKnownParams = {
     "joint_names", "lockstep",   "lockstep_timeout", "real_time_factor", "ground_truth_rate",
     "world_frame", "base_frame", "physics/",         "contact/",         "servo/",
     "imu/",        "loadcell/",  "human/",           "terrain/",         "initial/",
-    "fall_tilt"};
+    "fall_tilt",   "servo_bus",  "loadcell_port",    "dynamixel/",       "loadcell_bridge/"};
 }  // namespace
 
 SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queue)
@@ -101,14 +101,21 @@ SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queu
   const double period = 1e-9 * static_cast<double>(p.control_period_ns);
   imu_stamp_offset_ = ros::Duration(imu_stamp_subtract_delay_ ? period * std::round(c.imu.filter_delay / period) : 0.0);
 
-  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-  joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+  setUpEmulatedHardware();
+  if (!hw_)
+  {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+    cmd_sub_ = nh_.subscribe("joint_commands", 10, &SimRos::onCommand, this, ros::TransportHints().tcpNoDelay());
+  }
+  // Emulated hardware: the IMU is the one sensor still published by sim_node (see README: mpu9250_node's
+  // register code runs against its own SimulatedMpu9250 in tests, not against this simulator).
   imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data_raw", 10);
   mag_pub_ = nh_.advertise<sensor_msgs::MagneticField>("imu/mag", 10);
-  force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("loadcell/force", 10);
+  if (!hw_ || pnh_.param<std::string>("loadcell_port", "").empty())
+    force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("loadcell/force", 10);
   truth_pub_ = nh_.advertise<nav_msgs::Odometry>("sim/ground_truth", 10);
   fallen_pub_ = nh_.advertise<std_msgs::Bool>("sim/fallen", 1, true);
-  cmd_sub_ = nh_.subscribe("joint_commands", 10, &SimRos::onCommand, this, ros::TransportHints().tcpNoDelay());
   reset_srv_ = nh_.advertiseService("sim/reset", &SimRos::onReset, this);
   torque_srv_ = nh_.advertiseService("sim/torque_enable", &SimRos::onTorque, this);
   wrench_srv_ = nh_.advertiseService("sim/apply_wrench", &SimRos::onWrench, this);
@@ -137,7 +144,7 @@ void SimRos::run(const std::function<bool()>& keep_running)
       sim_start_ = sim_->time();
       publishFallen();
     }
-    const ros::Time stamp = ros::Time().fromNSec(static_cast<std::uint64_t>(sim_->timeNs()));
+    const ros::Time stamp = stampNow();
     publish(stamp);
     if (lockstep_ && cmd_sub_.getNumPublishers() > 0)
     {
@@ -163,11 +170,65 @@ void SimRos::run(const std::function<bool()>& keep_running)
     if (reset_requested_)
       continue;
     pace();
+    if (hw_)
+      hw_->apply(*sim_);
     sim_->step();
+    if (hw_)
+      hw_->update(*sim_);
     if (sim_->fallen() != fallen_published_)
       publishFallen();
     updater_.update();
   }
+}
+
+// Simulation time, or in emulated-hardware mode the wall clock (use_sim_time false: the drivers stamp with it).
+ros::Time SimRos::stampNow() const
+{
+  if (hw_)
+    return ros::Time::now();
+  return ros::Time().fromNSec(static_cast<std::uint64_t>(sim_->timeNs()));
+}
+
+// ~servo_bus: the servos become emulated XM430s on a pty (mapping and baud from ~dynamixel/, i.e.
+// dynamixel.yaml), ~loadcell_port: the load cell sends lc_frame samples (calibration from
+// ~loadcell_bridge/calibration/, i.e. loadcell.yaml). The drivers then own /joint_states and /loadcell/force;
+// this node runs free at real time on the wall clock and publishes only /sim/* and the IMU.
+void SimRos::setUpEmulatedHardware()
+{
+  EmulatedHardwareOptions o;
+  pnh_.param<std::string>("servo_bus", o.servo_bus, "");
+  if (o.servo_bus.empty())
+    return;
+  const char* const hint = "load quadruped_bringup/config/dynamixel.yaml into ~dynamixel";
+  o.baud = quadruped_common::required<int>(pnh_, "dynamixel/baud", hint);
+  for (std::size_t j = 0; j < joint_names_.size(); ++j)
+  {
+    const std::string base = "dynamixel/mapping/" + joint_names_[j] + "/";
+    ServoChannel c;
+    c.id = quadruped_common::required<int>(pnh_, base + "id", hint);
+    c.joint = static_cast<int>(j);
+    c.direction = quadruped_common::required<int>(pnh_, base + "direction", hint);
+    c.zero_offset = quadruped_common::required<double>(pnh_, base + "zero_offset", hint);
+    o.channels.push_back(c);
+  }
+  pnh_.param<std::string>("loadcell_port", o.loadcell_port, "");
+  if (!o.loadcell_port.empty())
+  {
+    const char* const lc_hint = "load quadruped_bringup/config/loadcell.yaml into ~loadcell_bridge";
+    o.loadcell.scale = quadruped_common::required<double>(pnh_, "loadcell_bridge/calibration/scale", lc_hint);
+    o.loadcell.offset = quadruped_common::required<double>(pnh_, "loadcell_bridge/calibration/offset", lc_hint);
+    o.loadcell.sign = quadruped_common::required<int>(pnh_, "loadcell_bridge/calibration/sign", lc_hint);
+  }
+  if (sim_->config().servo.latency != 0.0)
+    ROS_WARN("sim: emulated bus with servo/latency %.4f s: the bus adds its own, 0 is meant here",
+             sim_->config().servo.latency);
+  hw_ = std::make_unique<EmulatedHardware>(o, sim_->config().initial.joints);
+  lockstep_ = false;  // the driver's loop is paced by the bus, not by this node
+  if (rtf_ != 1.0)
+    ROS_WARN("sim: emulated hardware runs at real time (real_time_factor %.2f replaced by 1)", rtf_);
+  rtf_ = 1.0;
+  ROS_INFO("sim: emulated servo bus on %s (%s, %d baud)%s%s", o.servo_bus.c_str(), hw_->servoBusPath().c_str(),
+           o.baud, o.loadcell_port.empty() ? "" : ", load cell on ", o.loadcell_port.c_str());
 }
 
 SimConfig SimRos::readConfig(const RobotModel& model)
@@ -340,7 +401,7 @@ void SimRos::publish(const ros::Time& stamp)
 // the delay). Samples before t = delay have no stamp >= 0 and are not published (the chip is still starting).
 void SimRos::publishImu(const ros::Time& stamp)
 {
-  if (stamp.toSec() < imu_stamp_offset_.toSec())
+  if (!hw_ && stamp.toSec() < imu_stamp_offset_.toSec())
     return;
   const ros::Time imu_stamp = stamp - imu_stamp_offset_;
   const ImuSample& s = sim_->imu();
@@ -486,7 +547,12 @@ void SimRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   diag_bad_ = c.non_finite + c.clamped + bad_commands_;
   stat.add("sim time [s]", sim_->time());
   stat.add("real-time factor", rtf);
-  stat.add("mode", lockstep_ ? "lockstep" : "free-running");
+  stat.add("mode", hw_ ? "emulated hardware (real time)" : lockstep_ ? "lockstep" : "free-running");
+  if (hw_)
+  {
+    stat.add("load-cell frames sent", hw_->loadcellFrames());
+    stat.add("load-cell frames dropped", hw_->loadcellDropped());
+  }
   stat.add("physics", physics_summary_);
   stat.add("controller connected", cmd_sub_.getNumPublishers() > 0);
   stat.add("missed deadlines", missed_);

@@ -6,6 +6,7 @@
 // thread that calls run(): the callbacks are queued on `queue`, which run() alone services between steps.
 #pragma once
 
+#include "quadruped_sim/emulated_hardware.h"
 #include "quadruped_sim/simulator.h"
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -40,6 +41,8 @@ public:
 private:
   SimConfig readConfig(const RobotModel& model);
   TerrainConfig readTerrain();
+  void setUpEmulatedHardware();
+  ros::Time stampNow() const;
   void publish(const ros::Time& stamp);
   void publishImu(const ros::Time& stamp);
   void publishFallen();
@@ -54,6 +57,7 @@ private:
   ros::CallbackQueue* queue_;
   diagnostic_updater::Updater updater_;
   std::unique_ptr<Simulator> sim_;
+  std::unique_ptr<EmulatedHardware> hw_;  // ~servo_bus set: the real drivers run against this
   bool lockstep_ = true;
   double lockstep_timeout_ = 0.0;  // [s, wall]
   double rtf_ = 0.0;
