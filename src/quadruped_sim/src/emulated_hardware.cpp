@@ -84,12 +84,11 @@ void ServoLink::targets(std::vector<double>& joint_targets, bool& torque) const
   joint_targets = joint_targets_;
   // The simulator has one torque switch: limp only when every servo is off (e-stop, shutdown).
   torque = !driven_ || std::any_of(torque_.begin(), torque_.end(), [](bool b) {
-             return b;
-           });
+    return b;
+  });
 }
 
-void ServoLink::setState(const std::vector<double>& q, const std::vector<double>& dq,
-                         const std::vector<double>& effort)
+void ServoLink::setState(const std::vector<double>& q, const std::vector<double>& dq, const std::vector<double>& effort)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   for (std::size_t k = 0; k < channels_.size(); ++k)

@@ -227,8 +227,8 @@ void SimRos::setUpEmulatedHardware()
   if (rtf_ != 1.0)
     ROS_WARN("sim: emulated hardware runs at real time (real_time_factor %.2f replaced by 1)", rtf_);
   rtf_ = 1.0;
-  ROS_INFO("sim: emulated servo bus on %s (%s, %d baud)%s%s", o.servo_bus.c_str(), hw_->servoBusPath().c_str(),
-           o.baud, o.loadcell_port.empty() ? "" : ", load cell on ", o.loadcell_port.c_str());
+  ROS_INFO("sim: emulated servo bus on %s (%s, %d baud)%s%s", o.servo_bus.c_str(), hw_->servoBusPath().c_str(), o.baud,
+           o.loadcell_port.empty() ? "" : ", load cell on ", o.loadcell_port.c_str());
 }
 
 SimConfig SimRos::readConfig(const RobotModel& model)

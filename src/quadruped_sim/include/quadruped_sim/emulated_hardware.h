@@ -57,10 +57,10 @@ public:
 private:
   std::vector<ServoChannel> channels_;
   mutable std::mutex mutex_;
-  std::vector<double> joint_targets_;  // [rad] joint order
-  std::vector<double> ramp_;           // [rad] servo angle: profile-limited target per channel
-  std::vector<bool> torque_;           // per channel
-  bool driven_ = false;                // the bus has enabled torque at least once
+  std::vector<double> joint_targets_;                    // [rad] joint order
+  std::vector<double> ramp_;                             // [rad] servo angle: profile-limited target per channel
+  std::vector<bool> torque_;                             // per channel
+  bool driven_ = false;                                  // the bus has enabled torque at least once
   std::vector<quadruped_dynamixel::ServoOutput> state_;  // per channel, servo units
 };
 
@@ -95,10 +95,10 @@ void encodeLoadCellSample(std::uint16_t seq, std::uint32_t time_us, std::int32_t
 
 struct EmulatedHardwareOptions
 {
-  std::string servo_bus;                  // symlink to the bus pty's slave (required)
-  int baud = 3000000;                     // [baud] the servos' rate (dynamixel.yaml's baud)
-  std::vector<ServoChannel> channels;     // 12 servos
-  std::string loadcell_port;              // symlink to the load-cell pty's slave ("" = no load cell)
+  std::string servo_bus;               // symlink to the bus pty's slave (required)
+  int baud = 3000000;                  // [baud] the servos' rate (dynamixel.yaml's baud)
+  std::vector<ServoChannel> channels;  // 12 servos
+  std::string loadcell_port;           // symlink to the load-cell pty's slave ("" = no load cell)
   LoadCellCalibration loadcell;
 };
 
