@@ -28,7 +28,7 @@ class RobotEmulate(unittest.TestCase):
         self.mode = None
         self.fallen = False
         self.cmd = None  # latest /joint_commands positions by name
-        self.track = []  # |measured - commanded| [rad], max over joints, while walking
+        self.track = []  # |measured - commanded| [rad], mean over the joints, while walking
         self.states = 0
         rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=200)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
@@ -58,7 +58,7 @@ class RobotEmulate(unittest.TestCase):
             if self.cmd is not None and self.mode == "walking":
                 err = [abs(p - self.cmd[n]) for n, p in zip(m.name, m.position) if n in self.cmd]
                 if err:
-                    self.track.append(max(err))
+                    self.track.append(sum(err) / len(err))
 
     def wait(self, cond, timeout, what):
         end = time.monotonic() + timeout
@@ -99,12 +99,13 @@ class RobotEmulate(unittest.TestCase):
         track.sort()
         median_track = track[len(track) // 2] if track else float("nan")
         print("robot_emulate: standing height %.3f m, walking height %.3f m, speed %.4f m/s for %.3f m/s "
-              "(%.1f %%), median max joint tracking error %.4f rad over %d states"
+              "(%.1f %%), median mean joint tracking error %.4f rad over %d states"
               % (z_stand, z1, speed, vx, 100.0 * (speed - vx) / vx, median_track, len(track)))
         self.assertFalse(self.fallen, "the robot fell while walking")
         self.assertGreater(len(track), 0, "no /joint_states while walking")
-        # Commands reach the servos: the driver's measured joints follow ik's commands.
-        self.assertLess(median_track, 0.15, "emulated servos do not follow /joint_commands")
+        # Commands reach the servos: the driver's measured joints follow ik's commands (the measurement lags the
+        # newest command by the bus cycle and the servo response, hence a mean error of a few hundredths).
+        self.assertLess(median_track, 0.1, "emulated servos do not follow /joint_commands")
         self.assertGreater(x1 - x0, 0.0, "the robot did not move forward")
         self.assertLess(abs(speed - vx), tol * vx, "ground-truth speed %.4f m/s not within %.0f %% of %.3f m/s"
                         % (speed, 100 * tol, vx))
