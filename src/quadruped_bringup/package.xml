@@ -13,6 +13,7 @@
   <exec_depend>quadruped_attitude</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_dynamixel</exec_depend>
+  <exec_depend>quadruped_estimation</exec_depend>
   <exec_depend>quadruped_gait</exec_depend>
   <exec_depend>quadruped_ik</exec_depend>
   <exec_depend>quadruped_loadcell</exec_depend>

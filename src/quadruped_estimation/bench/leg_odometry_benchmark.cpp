@@ -58,8 +58,9 @@ int main(int argc, char** argv)
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     }
     std::sort(us.begin(), us.end());
-    std::printf("leg odometry cycle (IMU + legs), %d stance feet, %d cycles: median %.2f us, p99 %.2f us, max %.2f us\n",
-                feet, cycles, us[us.size() / 2], us[us.size() * 99 / 100], us.back());
+    std::printf(
+        "leg odometry cycle (IMU + legs), %d stance feet, %d cycles: median %.2f us, p99 %.2f us, max %.2f us\n", feet,
+        cycles, us[us.size() / 2], us[us.size() * 99 / 100], us.back());
   }
   return 0;
 }

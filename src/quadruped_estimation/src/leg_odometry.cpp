@@ -15,8 +15,8 @@
 #include <cmath>
 #include <deque>
 #include <limits>
-#include <utility>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace quadruped_estimation

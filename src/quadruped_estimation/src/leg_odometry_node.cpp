@@ -4,11 +4,11 @@
 #include <quadruped_common/ros_params.h>
 #include <quadruped_common/validate.h>
 
+#include <urdf/model.h>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-#include <urdf/model.h>
 
 #include <cmath>
 #include <limits>
@@ -126,13 +126,35 @@ LegOdometryNode::LegOdometryNode(ros::NodeHandle nh, ros::NodeHandle pnh, const 
   quadruped_common::requirePositive(expected_rate, "expected_rate");
   min_rate_ = 0.8 * expected_rate;
   max_rate_ = 1.2 * expected_rate;
-  quadruped_common::warnUnknownParams(
-      pnh_, {"gravity", "accel_noise", "accel_bias_walk", "position_noise", "stale_accel_noise", "imu_timeout",
-             "max_dt", "max_measurement_lag", "reset_on_time_jump", "joint_velocity_noise", "gyro_noise",
-             "foot_velocity_noise", "transition_fraction", "transition_inflation", "soft_gate", "reject_gate",
-             "max_reject_time", "min_stance_feet", "contact_force_min", "contact_force_full", "initial_velocity_sigma", "initial_bias_sigma",
-             "initial_height_sigma", "odom_frame", "base_frame", "imu_frame", "publish_tf", "contact_timeout",
-             "expected_rate"});
+  quadruped_common::warnUnknownParams(pnh_, {"gravity",
+                                             "accel_noise",
+                                             "accel_bias_walk",
+                                             "position_noise",
+                                             "stale_accel_noise",
+                                             "imu_timeout",
+                                             "max_dt",
+                                             "max_measurement_lag",
+                                             "reset_on_time_jump",
+                                             "joint_velocity_noise",
+                                             "gyro_noise",
+                                             "foot_velocity_noise",
+                                             "transition_fraction",
+                                             "transition_inflation",
+                                             "soft_gate",
+                                             "reject_gate",
+                                             "max_reject_time",
+                                             "min_stance_feet",
+                                             "contact_force_min",
+                                             "contact_force_full",
+                                             "initial_velocity_sigma",
+                                             "initial_bias_sigma",
+                                             "initial_height_sigma",
+                                             "odom_frame",
+                                             "base_frame",
+                                             "imu_frame",
+                                             "publish_tf",
+                                             "contact_timeout",
+                                             "expected_rate"});
 
   std::string urdf;
   if (!nh_.getParam("robot_description", urdf) || urdf.empty())
@@ -198,7 +220,8 @@ void LegOdometryNode::onImu(const sensor_msgs::Imu::ConstPtr& msg)
   if (r == ImuResult::kRejected)
   {
     last_problem_ = "imu sample with NaN/inf, a non-unit quaternion or out of order";
-    ROS_WARN_THROTTLE(5.0, "leg odometry: IMU sample rejected (NaN/inf, non-unit quaternion or out of order); %lu so far",
+    ROS_WARN_THROTTLE(5.0,
+                      "leg odometry: IMU sample rejected (NaN/inf, non-unit quaternion or out of order); %lu so far",
                       static_cast<unsigned long>(odom_->counters().imu_rejected));
   }
   else if (r == ImuResult::kReset)
@@ -232,9 +255,9 @@ void LegOdometryNode::onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg
       const bool stepping = msg->mode == "walking" || msg->mode == "stopping";
       const double beta = msg->duty_factor;
       const double phase = msg->leg_phase[k];
-      c.progress[i] = (stepping && msg->in_stance[k] && beta > 0.0 && std::isfinite(phase)) ?
-                              std::min(1.0, std::max(0.0, phase / beta)) :
-                              -1.0;
+      c.progress[i] = (stepping && msg->in_stance[k] && beta > 0.0 && std::isfinite(phase))
+                          ? std::min(1.0, std::max(0.0, phase / beta))
+                          : -1.0;
     }
   }
   if (!(found[0] && found[1] && found[2] && found[3]))
@@ -290,8 +313,9 @@ void LegOdometryNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg
   {
     ++incomplete_joint_states_;
     last_problem_ = "joint_states lack positions/velocities of some leg joints";
-    ROS_WARN_THROTTLE(5.0, "leg odometry: /joint_states lacks position or velocity of some leg joints (those legs "
-                           "are skipped)");
+    ROS_WARN_THROTTLE(5.0,
+                      "leg odometry: /joint_states lacks position or velocity of some leg joints (those legs "
+                      "are skipped)");
   }
   // The gait answers this very message after we get it: its last state is usually one cycle old (fine).
   if (!pending_.empty() && t < pending_.back().first)

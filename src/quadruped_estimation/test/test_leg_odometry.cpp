@@ -408,8 +408,8 @@ TEST(LegOdometry, RollingSphereFeet)
       // three are base_link's x, y, y): an independent check of the core's KDL angular rows.
       Eigen::Matrix3d Jw;
       Jw << 1, 0, 0, 0, 1, 1, 0, 0, 0;
-      const Eigen::Matrix3d up_x = (Eigen::Matrix3d() << 0, -up.z(), up.y(), up.z(), 0, -up.x(), -up.y(), up.x(), 0)
-                                       .finished();
+      const Eigen::Matrix3d up_x =
+          (Eigen::Matrix3d() << 0, -up.z(), up.y(), up.z(), 0, -up.x(), -up.y(), up.x(), 0).finished();
       // (J + rho [up]x Jw) dq = -(v + w x p) - rho [up]x w   (rolling without slip; see leg_odometry.cpp)
       const double rho = 0.01;
       in.q[i] = nominalQ(i);
@@ -436,15 +436,33 @@ TEST(LegOdometry, BadConfigIsRefused)
     return c;
   };
   EXPECT_NO_THROW(qe::validate(qe::LegOdometryConfig()));
-  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) { c.accel_noise = -1.0; })), std::invalid_argument);
-  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) { c.foot_velocity_noise = 0.0; })),
+  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) {
+                 c.accel_noise = -1.0;
+               })),
                std::invalid_argument);
-  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) { c.reject_gate = 1.0; })), std::invalid_argument);
-  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) { c.transition_fraction = 0.7; })),
+  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) {
+                 c.foot_velocity_noise = 0.0;
+               })),
                std::invalid_argument);
-  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) { c.min_stance_feet = 5; })), std::invalid_argument);
-  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) { c.gravity = std::nan(""); })), std::invalid_argument);
-  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) { c.imu_rotation.coeffs() << 0, 0, 0, 2; })),
+  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) {
+                 c.reject_gate = 1.0;
+               })),
+               std::invalid_argument);
+  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) {
+                 c.transition_fraction = 0.7;
+               })),
+               std::invalid_argument);
+  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) {
+                 c.min_stance_feet = 5;
+               })),
+               std::invalid_argument);
+  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) {
+                 c.gravity = std::nan("");
+               })),
+               std::invalid_argument);
+  EXPECT_THROW(qe::validate(bad([](qe::LegOdometryConfig& c) {
+                 c.imu_rotation.coeffs() << 0, 0, 0, 2;
+               })),
                std::invalid_argument);
 }
 

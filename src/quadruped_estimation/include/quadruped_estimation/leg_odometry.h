@@ -67,18 +67,18 @@ void validate(const LegOdometryConfig& c);
 // One /imu/data sample (REP-145): attitude of imu_link in the world, rate and specific force in imu_link.
 struct ImuInput
 {
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // imu_link -> world (ENU)
-  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       // [rad/s] bias removed
-  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();    // [m/s^2] specific force (g included)
-  Eigen::Matrix3d orientation_covariance = Eigen::Matrix3d::Zero(); // [rad^2] world frame, as the filter gives it
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   // imu_link -> world (ENU)
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();        // [rad/s] bias removed
+  Eigen::Vector3d linear_acceleration = Eigen::Vector3d::Zero();     // [m/s^2] specific force (g included)
+  Eigen::Matrix3d orientation_covariance = Eigen::Matrix3d::Zero();  // [rad^2] world frame, as the filter gives it
 };
 
 // One /joint_states sample with the gait's contact schedule.
 struct LegInput
 {
-  std::array<Eigen::Vector3d, kLegs> q;   // [rad] hip_roll, hip_pitch, knee per leg (kLegNames order)
-  std::array<Eigen::Vector3d, kLegs> dq;  // [rad/s]
-  std::array<bool, kLegs> valid{};        // false: this leg's joints are missing or not finite (skipped)
+  std::array<Eigen::Vector3d, kLegs> q;       // [rad] hip_roll, hip_pitch, knee per leg (kLegNames order)
+  std::array<Eigen::Vector3d, kLegs> dq;      // [rad/s]
+  std::array<bool, kLegs> valid{};            // false: this leg's joints are missing or not finite (skipped)
   std::array<Eigen::Vector3d, kLegs> effort;  // [N m] measured joint torques (load check), if has_effort
   std::array<bool, kLegs> has_effort{};       // false: no (finite) torques for this leg: no load check
   std::array<bool, kLegs> in_stance{};
@@ -108,11 +108,11 @@ enum class LegResult
 enum class FootStatus
 {
   kSwing,
-  kInvalid,     // joints missing/NaN
-  kUnloaded,    // scheduled stance but the joint torques show no load (not on the ground)
-  kUsed,        // accepted with its nominal noise (transition inflation included)
+  kInvalid,   // joints missing/NaN
+  kUnloaded,  // scheduled stance but the joint torques show no load (not on the ground)
+  kUsed,      // accepted with its nominal noise (transition inflation included)
   kDownWeighted,
-  kSlipping,    // rejected by the gate
+  kSlipping,  // rejected by the gate
 };
 
 struct LegOdometryCounters
@@ -155,7 +155,7 @@ public:
 
   // Last leg update, per leg.
   const std::array<FootStatus, kLegs>& footStatus() const;
-  const std::array<double, kLegs>& footMahalanobis() const;     // d^2 of the innovation (0 if not used)
+  const std::array<double, kLegs>& footMahalanobis() const;         // d^2 of the innovation (0 if not used)
   const std::array<Eigen::Vector3d, kLegs>& footPositions() const;  // [m] FK in base_link
   // World-vertical ground reaction of each foot from its joint torques in the last update [N] (NaN: none).
   const std::array<double, kLegs>& footForces() const;
