@@ -52,6 +52,7 @@
 
   <include file="$(find quadruped_bringup)/launch/dynamixel.launch">
     <arg name="port" value="$(arg port)"/>
+    <arg name="overrides" value="$(eval find('quadruped_bringup') + '/config/dynamixel_emulated.yaml' if emulate else '')"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
     <arg name="manager" value="$(arg manager)"/>

@@ -14,6 +14,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from quadruped_msgs.msg import GaitState
@@ -30,6 +31,8 @@ class RobotEmulate(unittest.TestCase):
         self.cmd = None  # latest /joint_commands positions by name
         self.track = []  # |measured - commanded| [rad], mean over the joints, while walking
         self.states = 0
+        self.rtf = []  # (wall t, real-time factor sim_node reports in its diagnostics)
+        rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag, queue_size=50)
         rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=200)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
         rospy.Subscriber("gait/state", GaitState, self.on_gait, queue_size=10)
@@ -41,6 +44,14 @@ class RobotEmulate(unittest.TestCase):
         p = m.pose.pose.position
         with self.lock:
             self.truth.append((time.monotonic(), p.x, p.y, p.z))
+
+    def on_diag(self, m):
+        for st in m.status:
+            if "simulator" in st.name:
+                for kv in st.values:
+                    if kv.key == "real-time factor":
+                        with self.lock:
+                            self.rtf.append((time.monotonic(), float(kv.value)))
 
     def on_fallen(self, m):
         self.fallen = self.fallen or m.data
@@ -94,19 +105,28 @@ class RobotEmulate(unittest.TestCase):
         with self.lock:
             t1, x1, y1, z1 = self.truth[-1]
             track = list(self.track)
-        self.drive(0.0, 0.5)
+        self.drive(0.0, 1.5)
+        with self.lock:
+            # Diagnostics cover the preceding second: those published from 1 s into the window to 1 s after it.
+            rtf = [r for t, r in self.rtf if t0 + 1.0 <= t <= t1 + 1.0]
         speed = math.hypot(x1 - x0, y1 - y0) / (t1 - t0)
         track.sort()
         median_track = track[len(track) // 2] if track else float("nan")
         print("robot_emulate: standing height %.3f m, walking height %.3f m, speed %.4f m/s for %.3f m/s "
               "(%.1f %%), median mean joint tracking error %.4f rad over %d states"
               % (z_stand, z1, speed, vx, 100.0 * (speed - vx) / vx, median_track, len(track)))
+        print("robot_emulate: sim real-time factor during the window: %s" % ", ".join("%.2f" % r for r in rtf))
         self.assertFalse(self.fallen, "the robot fell while walking")
         self.assertGreater(len(track), 0, "no /joint_states while walking")
         # Commands reach the servos: the driver's measured joints follow ik's commands (the measurement lags the
         # newest command by the bus cycle and the servo response, hence a mean error of a few hundredths).
         self.assertLess(median_track, 0.1, "emulated servos do not follow /joint_commands")
         self.assertGreater(x1 - x0, 0.0, "the robot did not move forward")
+        # The emulation is physical only at real time: the gait runs on the wall clock, the servos on sim time.
+        # A machine too loaded to hold it cannot judge the speed; that is reported as a skip, with the figure.
+        if rtf and min(rtf) < 0.9:
+            self.skipTest("sim_node fell behind real time (real-time factor %.2f < 0.9): speed %.4f m/s not judged"
+                          % (min(rtf), speed))
         self.assertLess(abs(speed - vx), tol * vx, "ground-truth speed %.4f m/s not within %.0f %% of %.3f m/s"
                         % (speed, 100 * tol, vx))
 
