@@ -26,6 +26,7 @@
   <test_depend>geometry_msgs</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>nav_msgs</test_depend>
+  <test_depend>quadruped_gait</test_depend>
   <test_depend>quadruped_msgs</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>std_msgs</test_depend>

@@ -6,6 +6,8 @@ find_package(catkin REQUIRED COMPONENTS diagnostic_updater dynamic_reconfigure g
                                         tf2_ros urdf visualization_msgs)
 find_package(Eigen3 REQUIRED)
 
+catkin_python_setup()  # src/quadruped_gait: the trial driver helper
+
 generate_dynamic_reconfigure_options(cfg/Gait.cfg)
 
 catkin_package(
@@ -20,8 +22,8 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free core (gtest without a master).
-add_library(${PROJECT_NAME}_core src/command_filter.cpp src/foot_trajectory.cpp src/gait_controller.cpp
-                                 src/heading.cpp src/phase_generator.cpp)
+add_library(${PROJECT_NAME}_core src/command_filter.cpp src/command_schedule.cpp src/foot_trajectory.cpp
+                                 src/gait_controller.cpp src/heading.cpp src/phase_generator.cpp)
 target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -Werror)
 
@@ -58,8 +60,8 @@ catkin_install_python(PROGRAMS scripts/demo_walk.py scripts/ground_truth_to_imu.
                       DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_gait_core test/main.cpp test/test_command_heading.cpp test/test_foot_trajectory.cpp
-                   test/test_gait_controller.cpp test/test_phase_generator.cpp)
+  catkin_add_gtest(test_gait_core test/main.cpp test/test_command_heading.cpp test/test_command_schedule.cpp
+                   test/test_foot_trajectory.cpp test/test_gait_controller.cpp test/test_phase_generator.cpp)
   target_compile_options(test_gait_core PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(test_gait_core ${PROJECT_NAME}_core)
 endif()

@@ -26,6 +26,7 @@
   <depend>visualization_msgs</depend>
 
   <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rospy</exec_depend>
 
   <test_depend>rosunit</test_depend>

@@ -1,25 +1,29 @@
 #!/usr/bin/env python3
 """Simulator trials with attitude_node in the loop (sim time, lockstep).
 
+Each trial restarts the simulator (/sim/reset: sim, filter and gait start over at t = 0), stands still
+until ~start (the filter learns the gyro bias at rest) and sends its whole command profile ahead of time
+(quadruped_gait.trial, cmd_vel_stamped): the same seed gives the same trial (quadruped_gait README
+"Identical runs"). Times are sim time from the reset.
+
 mode accuracy: 60 s of trot with turns; /imu/data against /sim/ground_truth: heading RMS <= 2 deg
                (yaw relative to the start: no magnetometer), roll/pitch RMS <= 1 deg.
-mode fig7:     the paper's Fig. 7. Walking straight, a yaw torque pulse from the simulator turns the
-               robot by 20-30 deg. With heading correction the heading is back within 3 deg of
-               theta_ref within 3 s; without it, it stays off.
+mode fig7:     the paper's Fig. 7 for a range of pulses (~torques, N m, each for ~pulse_duration s, one after
+               another while walking straight, each at a gait cycle start): with heading correction every
+               pulse's deviation is back within 3 deg within 3 s; without it, it stays off (> half its peak).
+Regression checks: each given expect_<figure> (accuracy: heading_rms, roll_rms, pitch_rms [deg]; fig7: peaks,
+settle, final [deg, s, deg] per pulse) is asserted within margin_<figure>.
 Prints the measured figures (they end up in the test log) and asserts on them.
 """
-import bisect
 import math
 import threading
-import time
 import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from diagnostic_msgs.msg import DiagnosticArray
-from quadruped_msgs.msg import GaitState
+from quadruped_gait.trial import TrialDriver
 from quadruped_msgs.srv import ApplyWrench, ApplyWrenchRequest
 from sensor_msgs.msg import Imu
 from std_msgs.msg import Bool
@@ -39,28 +43,26 @@ def wrap(a):
 class SimAttitude(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
-        self.truth = []  # (t, roll, pitch, yaw)
+        self.truth = []  # (t, roll, pitch, yaw) of the current timeline
         self.est = {}    # stamp (ns) -> (roll, pitch, yaw)
-        self.state = None
         self.fallen = False
-        rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=1000)
-        rospy.Subscriber("imu/data", Imu, self.on_imu, queue_size=1000)
-        rospy.Subscriber("gait/state", GaitState, self.on_state, queue_size=10)
+        rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=None, tcp_nodelay=True)
+        rospy.Subscriber("imu/data", Imu, self.on_imu, queue_size=None, tcp_nodelay=True)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
         rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag)
         self.diag = []
-        self.pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.driver = TrialDriver()
 
     def on_truth(self, msg):
+        t = msg.header.stamp.to_sec()
         with self.lock:
-            self.truth.append((msg.header.stamp.to_sec(),) + rpy(msg.pose.pose.orientation))
+            if self.truth and t < self.truth[-1][0]:
+                self.truth = []  # /sim/reset: a new timeline
+            self.truth.append((t,) + rpy(msg.pose.pose.orientation))
 
     def on_imu(self, msg):
         with self.lock:
             self.est[msg.header.stamp.to_nsec()] = rpy(msg.orientation)
-
-    def on_state(self, msg):
-        self.state = msg
 
     def on_diag(self, msg):
         for s in msg.status:
@@ -72,22 +74,13 @@ class SimAttitude(unittest.TestCase):
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
 
-    def sleep_sim(self, duration, vx=0.0, wz=0.0):
-        cmd = Twist()
-        cmd.linear.x, cmd.angular.z = vx, wz
-        end = rospy.Time.now() + rospy.Duration(duration)
-        rate = rospy.Rate(20.0)
-        while not rospy.is_shutdown() and rospy.Time.now() < end:
-            self.pub.publish(cmd)
-            rate.sleep()
-
-    def wait_standing(self):
-        wall_end = time.monotonic() + 120.0
-        while not rospy.is_shutdown() and (self.state is None or self.state.mode != "standing"):
-            self.assertLess(time.monotonic(), wall_end, "gait never reached 'standing'")
-            time.sleep(0.05)
-        # Stand still long enough for the filter to see rest and learn the gyro bias.
-        self.sleep_sim(4.0)
+    def check_expected(self, name, value, default_margin):
+        expected = rospy.get_param("~expect_" + name, None)
+        if expected is None:
+            return
+        margin = rospy.get_param("~margin_" + name, default_margin)
+        self.assertLessEqual(abs(value - expected), margin, "%s %.4f, recorded %.4f +- %.4f" % (
+            name, value, expected, margin))
 
     def pairs(self, t0, t1):
         """(t, truth rpy, estimate rpy) for every truth sample in [t0, t1] with an estimate of the same stamp."""
@@ -103,20 +96,25 @@ class SimAttitude(unittest.TestCase):
 
     def test_trial(self):
         mode = rospy.get_param("~mode")
-        self.wait_standing()
+        d = self.driver
+        d.wait_for_stack()
+        d.restart()
+        with self.lock:
+            self.est = {}
+        self.fallen = False
+        # Stand still until then: the filter sees rest and learns the gyro bias.
+        self.start = rospy.get_param("~start", 5.5)
         if mode == "accuracy":
             self.accuracy()
         else:
             self.fig7(rospy.get_param("~heading_correction"))
 
     def accuracy(self):
-        t_start = rospy.Time.now().to_sec()
+        t_start = self.start
         profile = [(10.0, 0.1, 0.0), (10.0, 0.1, 0.3), (10.0, 0.1, 0.0), (10.0, 0.05, -0.4), (10.0, 0.15, 0.0),
                    (10.0, 0.0, 0.3)]
-        for duration, vx, wz in profile:
-            self.sleep_sim(duration, vx, wz)
-        t_end = rospy.Time.now().to_sec()
-        self.sleep_sim(0.5)
+        t_end = self.driver.send_profile([(dur, vx, 0.0, wz) for dur, vx, wz in profile], t_start)
+        self.driver.wait_until(t_end + 0.5)
         p = self.pairs(t_start, t_end)
         self.assertGreater(len(p), 1000, "too few matched /imu/data and /sim/ground_truth samples (%d)" % len(p))
         # Without a magnetometer the filter's yaw is relative to its start: align once, at the start.
@@ -147,76 +145,89 @@ class SimAttitude(unittest.TestCase):
         self.assertLess(rms(eh), math.radians(2.0))
         self.assertLess(rms(er), math.radians(1.0))
         self.assertLess(rms(ep), math.radians(1.0))
+        self.check_expected("heading_rms", math.degrees(rms(eh)), 0.05)
+        self.check_expected("roll_rms", math.degrees(rms(er)), 0.02)
+        self.check_expected("pitch_rms", math.degrees(rms(ep)), 0.02)
 
     def fig7(self, correction):
-        self.sleep_sim(3.0, 0.1, 0.0)
-        now = rospy.Time.now().to_sec()
-        before = self.pairs(now - 1.0, now)
+        torques = [float(x) for x in rospy.get_param("~torques", [1.5, 3.0, 4.5])]  # [N m] about world z
+        duration = rospy.get_param("~pulse_duration", 0.3)  # [s]
+        period = 0.5  # gait period T (gait.yaml)
+        spacing = 5.0  # [s] from one pulse to the next: 0.3 s pulse + recovery window
+        # Walking starts at the first cycle at or after the start (cycles every 3.3 ms); each pulse starts at a
+        # gait cycle start (the feet's grip depends on the phase), 1 ms early so that float rounding cannot move
+        # it to another physics step.
+        cycle_ns = 3300000
+        walk_start = -(-int(round(self.start * 1e9)) // cycle_ns) * cycle_ns * 1e-9
+        pulses = [walk_start + 6 * period + i * spacing - 0.001 for i in range(len(torques))]
+        t_end = pulses[-1] + spacing
+        self.driver.send_profile([(t_end - self.start, 0.1, 0.0, 0.0)], self.start)
+        rospy.wait_for_service("sim/apply_wrench", 10.0)
+        apply_wrench = rospy.ServiceProxy("sim/apply_wrench", ApplyWrench)
+        self.driver.wait_until(walk_start + 2.0)
+        before = self.pairs(walk_start + 1.0, walk_start + 2.0)
         self.assertGreater(len(before), 100, "no /imu/data matched to /sim/ground_truth")
         # Offset of the filter's yaw frame (no magnetometer: zero at its start) to the world's.
         offset = math.atan2(sum(math.sin(e[2] - tr[2]) for _, tr, e in before),
                             sum(math.cos(e[2] - tr[2]) for _, tr, e in before))
-        theta_ref = self.state.heading_ref
-        yaw_before = wrap(theta_ref - offset)  # theta_ref in world yaw
-        rospy.wait_for_service("sim/apply_wrench", 10.0)
-        apply_wrench = rospy.ServiceProxy("sim/apply_wrench", ApplyWrench)
-        req = ApplyWrenchRequest()
-        req.wrench.torque.z = rospy.get_param("~torque", 3.2)  # [N m] about world z
-        req.duration = rospy.get_param("~pulse_duration", 0.3)  # [s]
-        # Apply it at the same point of the gait cycle every run (the feet's grip depends on the phase):
-        # at a start of the cycle, scheduled in sim time two cycles ahead so that the request arrives first
-        # (the simulator refuses a start already past). 1 ms early, so that float rounding cannot move it to
-        # another physics step.
-        st = self.state
-        boundary = st.header.stamp.to_sec() + (1.0 - st.phase) * st.period
-        while boundary < rospy.Time.now().to_sec() + 2.0 * st.period:
-            boundary += st.period
-        t_pulse = boundary - 0.001
-        req.start = rospy.Time.from_sec(t_pulse)
-        response = apply_wrench(req)
-        self.assertTrue(response.success, response.message)
-        self.sleep_sim(t_pulse - rospy.Time.now().to_sec(), 0.1, 0.0)
-        self.sleep_sim(req.duration + 4.0, 0.1, 0.0)
-        t_end = rospy.Time.now().to_sec()
-        with self.lock:
-            window = [s for s in self.truth if t_pulse <= s[0] <= t_end]
-        dev = [(s[0] - t_pulse, wrap(s[3] - yaw_before)) for s in window]
-        peak = max(abs(d) for _, d in dev)
-        t_release = req.duration
-        # Time after the end of the pulse from which the heading stays within 3 deg of theta_ref.
-        settle = None
-        for i, (t, d) in enumerate(dev):
-            if t >= t_release and all(abs(x) <= math.radians(3.0) for _, x in dev[i:]):
-                settle = t - t_release
-                break
-        final = dev[-1][1]
-        p = self.pairs(t_pulse, t_end)
-        est_err = max(abs(wrap(e[2] - tr[2] - offset)) for _, tr, e in p) if p else float("nan")
-        result = ("RESULT fig7 correction %s: peak deviation %.1f deg, back within 3 deg %s s after the pulse, "
-                  "deviation %.1f s after the pulse %.2f deg, filter yaw error max %.2f deg, fallen %s" % (
-                      "on" if correction else "off", math.degrees(peak),
-                      "%.2f" % settle if settle is not None else "never", dev[-1][0] - t_release,
-                      math.degrees(final), math.degrees(est_err), self.fallen))
-        print(result)
-        rospy.loginfo(result)
-        step = max(1, len(dev) // 25)
-        print("deviation from theta_ref [deg] at t after the pulse start: %s" % " ".join(
-            "%.1f:%.1f" % (t, math.degrees(d)) for t, d in dev[::step]))
-        st = self.state
-        print("gait state at the end: heading %.4f heading_ref %.4f active %s yaw_rate_demand %.3f (theta_ref before %.4f)"
-              % (st.heading, st.heading_ref, st.heading_correction_active, st.yaw_rate_demand, theta_ref))
+        # The simulator keeps one pending pulse: request each once the previous one is over (seconds ahead).
+        for torque, t_pulse in zip(torques, pulses):
+            req = ApplyWrenchRequest()
+            req.wrench.torque.z = torque
+            req.duration = duration
+            req.start = rospy.Time.from_sec(t_pulse)
+            response = apply_wrench(req)
+            self.assertTrue(response.success, response.message)
+            self.driver.wait_until(t_pulse + duration + 0.05)
+        self.driver.wait_until(t_end)
+        results = []
+        for torque, t_pulse in zip(torques, pulses):
+            t_win = t_pulse + spacing - 0.01
+            with self.lock:
+                ref = [s[3] for s in self.truth if t_pulse - 1.0 <= s[0] < t_pulse]
+                window = [s for s in self.truth if t_pulse <= s[0] <= t_win]
+            self.assertGreater(len(ref), 100, "no ground truth before the pulse")
+            # Heading before the pulse (with correction on: theta_ref in world yaw).
+            yaw_before = math.atan2(sum(math.sin(y) for y in ref), sum(math.cos(y) for y in ref))
+            dev = [(s[0] - t_pulse, wrap(s[3] - yaw_before)) for s in window]
+            peak = max(abs(x) for _, x in dev)
+            # Time after the end of the pulse from which the heading stays within 3 deg of its value before.
+            settle = None
+            for i, (t, x) in enumerate(dev):
+                if t >= duration and all(abs(y) <= math.radians(3.0) for _, y in dev[i:]):
+                    settle = t - duration
+                    break
+            final = dev[-1][1]
+            p = self.pairs(t_pulse, t_win)
+            est_err = max(abs(wrap(e[2] - tr[2] - offset)) for _, tr, e in p) if p else float("nan")
+            results.append((torque, peak, settle, final, est_err))
+            print("RESULT fig7 correction %s: torque %.2f N m for %.2f s at t %.3f s: peak deviation %.2f deg, back "
+                  "within 3 deg %s s after the pulse, deviation %.2f s after the pulse %.2f deg, filter yaw error max "
+                  "%.2f deg" % ("on" if correction else "off", torque, duration, t_pulse, math.degrees(peak),
+                                "%.2f" % settle if settle is not None else "never", dev[-1][0] - duration,
+                                math.degrees(final), math.degrees(est_err)))
+            step = max(1, len(dev) // 25)
+            print("deviation [deg] at t after the pulse start: %s" % " ".join(
+                "%.1f:%.1f" % (t, math.degrees(x)) for t, x in dev[::step]))
+        print("RESULT fig7 correction %s fallen %s" % ("on" if correction else "off", self.fallen))
         self.assertFalse(self.fallen, "the robot fell")
-        # The issue's disturbance turns the robot by 20-30 deg (the pulse starts at the same sim time and
-        # phase every run; 23-26 deg seen with 3.2 N m for 0.3 s, with correction on and off).
-        self.assertGreater(peak, math.radians(20.0), "the pulse turned the robot less than 20 deg")
-        self.assertLess(peak, math.radians(30.0), "the pulse turned the robot more than 30 deg")
-        self.assertLess(est_err, math.radians(2.0), "the filter did not follow the pulse")
-        if correction:
-            self.assertIsNotNone(settle, "heading never returned within 3 deg")
-            self.assertLessEqual(settle, 3.0)
-        else:
-            # Stays far outside the 3 deg band the correction returns to (17-18 deg seen after 4 s).
-            self.assertGreater(abs(final), math.radians(10.0), "without correction the heading should stay off")
+        peaks = [math.degrees(r[1]) for r in results]
+        self.assertEqual(peaks, sorted(peaks), "a larger pulse should turn the robot further")
+        # The range spans the issue's 20-30 deg disturbance.
+        self.assertLess(min(peaks), 20.0)
+        self.assertGreater(max(peaks), 30.0)
+        for i, (torque, peak, settle, final, est_err) in enumerate(results):
+            what = "pulse %.2f N m (peak %.1f deg)" % (torque, math.degrees(peak))
+            self.assertLess(est_err, math.radians(2.0), what + ": the filter did not follow the pulse")
+            if correction:
+                self.assertIsNotNone(settle, what + ": heading never returned within 3 deg")
+                self.assertLessEqual(settle, 3.0, what)
+            else:
+                self.assertGreater(abs(final), 0.5 * peak, what + ": without correction the heading should stay off")
+            self.check_expected("peak_%d" % i, math.degrees(peak), 0.3)
+            self.check_expected("final_%d" % i, math.degrees(final), 0.3)
+            if settle is not None:
+                self.check_expected("settle_%d" % i, settle, 0.1)
 
 
 if __name__ == "__main__":

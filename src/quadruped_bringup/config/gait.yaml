@@ -49,8 +49,15 @@ attitude:
   reference_time: 1.0      # [s] time constant of the reference attitude (a steady slope is kept)
   max_offset: 0.015        # [m] limit of each foot's dz
 
+# --- identical runs in the simulator (README "Identical runs") ------------------------------------
+lockstep: false            # true in the simulator's lockstep (sim.launch sets it): each /joint_states waits
+                           # (held, not blocking) for the /imu/data of the same stamp; off on the robot
+lockstep_imu_wait: 0.2     # [s, wall clock] longest hold; then the cycle runs with the latest /imu/data (counted in
+                           # diagnostics); below the simulator's lockstep_timeout (0.5 s)
+
 # --- command conditioning -----------------------------------------------------------------------
 cmd_timeout: 0.5           # [s] no /cmd_vel for this long: stop and return the feet to the nominal stance
+                           # (cmd_vel_stamped: counted from the command's stamp)
 limits:
   max_forward: 0.3         # [m/s] vx <= this
   max_backward: 0.2        # [m/s] vx >= -this

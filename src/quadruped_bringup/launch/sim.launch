@@ -35,6 +35,7 @@
       <arg name="config" value="$(arg gait_config)"/>
       <arg name="overrides" value="$(arg gait_overrides)"/>
       <arg name="gait" value="$(arg gait)"/>
+      <arg name="lockstep" value="$(arg lockstep)"/>
     </include>
     <node name="ground_truth_to_imu" pkg="quadruped_gait" type="ground_truth_to_imu.py" if="$(arg imu_from_truth)"/>
     <!-- The attitude filter on the simulated MPU-9250 (/imu/data_raw, one sample per control cycle). -->

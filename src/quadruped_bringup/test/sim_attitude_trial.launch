@@ -5,9 +5,10 @@
   <arg name="mode" doc="accuracy (60 s trot with turns) or fig7 (yaw torque pulse while walking straight)"/>
   <arg name="heading_correction" default="true"/>
   <arg name="seed" default="1"/>
-  <arg name="torque" default="3.2" doc="fig7: yaw torque of the pulse [N m] (turns the robot about 25 deg, on and off)"/>
-  <arg name="pulse_duration" default="0.3" doc="fig7: duration of the pulse [s]"/>
+  <arg name="torques" default="[1.5, 3.0, 4.5]" doc="fig7: yaw torques of the pulses, one after another [N m]"/>
+  <arg name="pulse_duration" default="0.3" doc="fig7: duration of each pulse [s]"/>
   <arg name="time_limit" default="900.0"/>
+  <arg name="expect" default="{}" doc="recorded figures and margins asserted by test_sim_attitude.py"/>
 
   <param name="use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find quadruped_description)/urdf/quadruped.urdf"/>
@@ -26,6 +27,7 @@
   </node>
   <include file="$(find quadruped_gait)/launch/gait.launch">
     <arg name="config" value="$(find quadruped_bringup)/config/gait.yaml"/>
+    <arg name="lockstep" value="true"/>
   </include>
   <param name="gait_node/heading_correction" value="$(arg heading_correction)"/>
   <include file="$(find quadruped_bringup)/launch/attitude.launch">
@@ -37,7 +39,8 @@
         time-limit="$(arg time_limit)">
     <param name="mode" value="$(arg mode)"/>
     <param name="heading_correction" value="$(arg heading_correction)"/>
-    <param name="torque" value="$(arg torque)"/>
+    <rosparam param="torques" subst_value="true">$(arg torques)</rosparam>
     <param name="pulse_duration" value="$(arg pulse_duration)"/>
+    <rosparam subst_value="true">$(arg expect)</rosparam>
   </test>
 </launch>

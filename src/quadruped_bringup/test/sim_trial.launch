@@ -1,7 +1,7 @@
 <launch>
-  <!-- One simulator walking trial (included by the sim_*.test files): sim.launch (sim + ik + gait + the true
-       attitude relayed to /imu/data), lockstep as fast as possible with a fixed seed, and the test node that
-       commands /cmd_vel and measures /sim/ground_truth. -->
+  <!-- One simulator walking trial (included by the sim_*.test files): sim.launch (sim + ik + gait + attitude
+       filter), lockstep as fast as possible with a fixed seed, and the test node that restarts the sim, sends its
+       command profile ahead of time (cmd_vel_stamped) and measures /sim/ground_truth. -->
   <arg name="test_name"/>
   <arg name="vx" default="0.0"/>
   <arg name="vy" default="0.0"/>
@@ -14,6 +14,8 @@
   <arg name="time_limit" default="600.0"/>
   <arg name="gait_overrides" default="" doc="optional YAML of gait parameters over gait.yaml"/>
   <arg name="sim_overrides" default="" doc="optional YAML of sim_node parameters over sim.yaml"/>
+  <arg name="expect" default="{}"
+       doc="recorded figures and margins asserted by test_sim_walk.py, e.g. {expect_v_along: 0.095, margin_v: 0.003}"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="0.0"/>
@@ -36,5 +38,6 @@
     <param name="wz" value="$(arg wz)"/>
     <param name="duration" value="$(arg duration)"/>
     <param name="speed_tol" value="$(arg speed_tol)"/>
+    <rosparam subst_value="true">$(arg expect)</rosparam>
   </test>
 </launch>

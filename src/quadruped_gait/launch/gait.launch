@@ -8,11 +8,13 @@
        quadruped_bringup depends on this package, not the other way round). -->
   <arg name="config" doc="gait parameter YAML"/>
   <arg name="overrides" default="" doc="optional YAML loaded after config (experiments, tests)"/>
+  <arg name="lockstep" default="false" doc="simulator lockstep: wait for each cycle's /imu/data (false on the robot)"/>
 
   <node name="gait_node" pkg="quadruped_gait" type="gait_node" output="screen" unless="$(arg nodelet)">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" ns="nominal_stance" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <param name="gait" value="$(arg gait)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
     <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
   </node>
   <node name="gait_node" pkg="nodelet" type="nodelet" args="load quadruped_gait/GaitNodelet $(arg manager)"
@@ -20,6 +22,7 @@
     <rosparam command="load" file="$(arg config)"/>
     <rosparam command="load" ns="nominal_stance" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <param name="gait" value="$(arg gait)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
     <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
   </node>
 </launch>

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Scripted demo: stand, then walk forward, turn left, sideways, back, turn right, and stop.
 
-Publishes /cmd_vel at 20 Hz (sim time). Each step is (duration [s], vx [m/s], vy [m/s], wz [rad/s]);
-override with the ~script parameter (list of [duration, vx, vy, wz]). ~repeat: loop forever.
+Each step is (duration [s], vx [m/s], vy [m/s], wz [rad/s]); override with the ~script parameter (list of
+[duration, vx, vy, wz]). ~repeat: loop forever. The script is sent ahead of time as stamped commands
+(cmd_vel_stamped, sim time; quadruped_gait.trial), so every step starts at a defined cycle.
 """
 import rospy
-from geometry_msgs.msg import Twist
+from quadruped_gait.trial import TrialDriver, TrialError
 
 DEFAULT_SCRIPT = [
     [3.0, 0.0, 0.0, 0.0],
@@ -16,32 +17,30 @@ DEFAULT_SCRIPT = [
     [4.0, 0.1, 0.0, -0.4],
     [3.0, 0.0, 0.0, 0.0],
 ]
+LEAD = 1.0  # [s, sim] the script starts this long after it is sent
 
 
 def main():
     rospy.init_node("demo_walk")
-    script = rospy.get_param("~script", DEFAULT_SCRIPT)
+    script = [tuple(float(x) for x in step) for step in rospy.get_param("~script", DEFAULT_SCRIPT)]
     repeat = rospy.get_param("~repeat", False)
-    pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
-    while not rospy.is_shutdown() and rospy.Time.now().is_zero():
-        rospy.sleep(0.05)  # wait for /clock
-    rate = rospy.Rate(20.0)
+    driver = TrialDriver(wall_timeout=600.0)
+    driver.wait_for_stack()
+    start = driver.now() + LEAD
     while not rospy.is_shutdown():
-        for duration, vx, vy, wz in script:
-            rospy.loginfo("demo_walk: %.1f s of vx %.2f vy %.2f wz %.2f", duration, vx, vy, wz)
-            end = rospy.Time.now() + rospy.Duration(duration)
-            msg = Twist()
-            msg.linear.x, msg.linear.y, msg.angular.z = vx, vy, wz
-            while not rospy.is_shutdown() and rospy.Time.now() < end:
-                pub.publish(msg)
-                rate.sleep()
+        rospy.loginfo("demo_walk: script of %d steps from t = %.2f s", len(script), start)
+        end = driver.send_profile(script, start, lead=0.2)
         if not repeat:
             break
-    rospy.loginfo("demo_walk: done (the gait stops and stands after the /cmd_vel timeout)")
+        # Send the next round before this one ends.
+        driver.wait_until(end - LEAD)
+        start = end
+    driver.wait_until(end)
+    rospy.loginfo("demo_walk: done (the gait stops and stands)")
 
 
 if __name__ == "__main__":
     try:
         main()
-    except rospy.ROSInterruptException:
-        pass
+    except (rospy.ROSInterruptException, TrialError) as e:
+        rospy.logwarn("demo_walk: %s", e)

@@ -3,6 +3,7 @@
 #include <urdf/model.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace quadruped_gait
@@ -191,6 +192,12 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
     throw std::runtime_error("parameter ~control_period must be > 0");
   }
   expected_rate_ = 1.0 / control_period;
+  lockstep_ = required<bool>(pnh_, "lockstep");
+  lockstep_imu_wait_ = required<double>(pnh_, "lockstep_imu_wait");
+  if (!std::isfinite(lockstep_imu_wait_) || lockstep_imu_wait_ <= 0.0)
+  {
+    throw std::runtime_error("parameter ~lockstep_imu_wait must be > 0 [s]");
+  }
   min_rate_ = 0.8 * expected_rate_;
   max_rate_ = 1.2 * expected_rate_;
 
@@ -222,13 +229,21 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   diagnostics_.add("gait", this, &GaitRos::diagnose);
   diagnostics_.add(*rate_);
 
+  // Before the subscribers: their callbacks (other threads in a nodelet manager) may start the timer.
+  imu_wait_timer_ = nh_.createWallTimer(ros::WallDuration(lockstep_imu_wait_), &GaitRos::imuWaitTimeout, this,
+                                        true /* oneshot */, false /* autostart */);
   joint_sub_ =
       nh_.subscribe("joint_states", 10, &GaitRos::jointStatesCallback, this, ros::TransportHints().tcpNoDelay());
   cmd_sub_ = nh_.subscribe("cmd_vel", 10, &GaitRos::cmdVelCallback, this);
   imu_sub_ = nh_.subscribe("imu/data", 10, &GaitRos::imuCallback, this, ros::TransportHints().tcpNoDelay());
-  ROS_INFO("gait: gait '%s', T %.3f s, beta %.2f, h %.3f m, step %.3f m, K_theta %.2f, heading correction %s",
-           params.pattern.name.c_str(), params.period, params.pattern.duty_factor, params.body_height,
-           params.step_height, params.heading_gain, params.heading_correction ? "on" : "off");
+  // A trial sends its whole profile ahead of time: a deep queue.
+  cmd_stamped_sub_ = nh_.subscribe("cmd_vel_stamped", 10000, &GaitRos::cmdVelStampedCallback, this,
+                                   ros::TransportHints().tcpNoDelay());
+  ROS_INFO(
+      "gait: gait '%s', T %.3f s, beta %.2f, h %.3f m, step %.3f m, K_theta %.2f, heading correction %s, "
+      "lockstep %s",
+      params.pattern.name.c_str(), params.period, params.pattern.duty_factor, params.body_height, params.step_height,
+      params.heading_gain, params.heading_correction ? "on" : "off", lockstep_ ? "on" : "off");
 }
 
 void GaitRos::reconfigure(GaitConfig& c, uint32_t /*level*/)
@@ -286,27 +301,99 @@ bool GaitRos::extractJoints(const sensor_msgs::JointState& msg, LegJoints& joint
 void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
 {
   const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+  CycleMessages held;
   CycleMessages messages;
+  bool have_held = false;
+  bool have = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    LegJoints joints;
-    const bool complete = extractJoints(*msg, joints);
-    if (!complete)
+    if (pending_)
     {
-      ++incomplete_joint_states_;
-      ROS_WARN_THROTTLE(5.0, "gait: /joint_states lacks some of the 12 leg joints; lift-off uses the last targets");
+      // The next state came before the held one's /imu/data (the simulator gave up waiting): finish it first.
+      imu_wait_timer_.stop();
+      const PendingCycle p = *pending_;
+      pending_.reset();
+      ++imu_wait_preempted_;
+      have_held = runCycle(*p.msg, p.stamp, held);
     }
-    last_t_ = stamp.toSec();
-    const std::optional<FootTargets> targets = gait_->update(last_t_, complete ? &joints : nullptr);
-    if (!targets)
+    if (lockstep_ && imuLive(stamp) && last_imu_stamp_ != stamp)
     {
-      return;
+      pending_ = PendingCycle{msg, stamp};
+      ++imu_waits_;
+      imu_wait_timer_.stop();
+      imu_wait_timer_.start();
     }
-    buildMessages(stamp, *targets, messages);
+    else
+    {
+      have = runCycle(*msg, stamp, messages);
+    }
   }
+  if (have_held)
+  {
+    finishCycle(held);
+  }
+  if (have)
+  {
+    finishCycle(messages);
+  }
+}
+
+bool GaitRos::runCycle(const sensor_msgs::JointState& msg, const ros::Time& stamp, CycleMessages& messages)
+{
+  if (have_cycle_ && stamp.toSec() < last_t_)
+  {
+    restart(stamp);
+  }
+  LegJoints joints;
+  const bool complete = extractJoints(msg, joints);
+  if (!complete)
+  {
+    ++incomplete_joint_states_;
+    ROS_WARN_THROTTLE(5.0, "gait: /joint_states lacks some of the 12 leg joints; lift-off uses the last targets");
+  }
+  last_t_ = stamp.toSec();
+  have_cycle_ = true;
+  for (const StampedCommand& c : schedule_.due(last_t_))
+  {
+    gait_->setCommand(c.stamp, c.vx, c.vy, c.wz);  // finite: checked by the schedule; its timeout counts from c.stamp
+  }
+  const std::optional<FootTargets> targets = gait_->update(last_t_, complete ? &joints : nullptr);
+  if (!targets)
+  {
+    return false;
+  }
+  buildMessages(stamp, *targets, messages);
+  return true;
+}
+
+void GaitRos::finishCycle(const CycleMessages& messages)
+{
   publish(messages);
   rate_->tick();
   diagnostics_.update();
+}
+
+bool GaitRos::imuLive(const ros::Time& stamp) const
+{
+  // The attitude filter answers every /imu/data_raw once initialised; before that (and after a reset, when
+  // the last sample is from the old timeline) there is nothing to wait for.
+  return have_imu_stamp_ && std::abs((stamp - last_imu_stamp_).toSec()) <= gait_->params().imu_timeout;
+}
+
+void GaitRos::restart(const ros::Time& stamp)
+{
+  // Time jumped back (simulator reset, bag loop): start over as at launch (stand up from the measured pose),
+  // keeping the live-tuned parameters; commands scheduled on the old timeline are dropped.
+  const bool walking_enabled = gait_->walkingEnabled();
+  const quadruped_ik::LegKinematics* kin = kinematics_.get();
+  gait_ = std::make_unique<GaitController>(gait_->params(), [kin](std::size_t leg, const Eigen::Vector3d& q) {
+    return kin->forward(leg, q);
+  });
+  gait_->setWalkingEnabled(walking_enabled);
+  schedule_.clear();
+  last_marker_ = ros::Time();
+  ++restarts_;
+  ROS_WARN("gait: /joint_states stamp jumped back from %.4f to %.4f s: gait restarted", last_t_, stamp.toSec());
 }
 
 void GaitRos::buildMessages(const ros::Time& stamp, const FootTargets& targets, CycleMessages& m)
@@ -460,13 +547,74 @@ void GaitRos::cmdVelCallback(const geometry_msgs::Twist::ConstPtr& msg)
 void GaitRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
 {
   const double t = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
-  std::lock_guard<std::mutex> lock(mutex_);
-  // REP-145: orientation_covariance[0] = -1 means "no orientation".
-  const auto& q = msg->orientation;
-  if (msg->orientation_covariance[0] < 0.0 || !gait_->setImuOrientation(t, q.w, q.x, q.y, q.z))
+  CycleMessages messages;
+  bool have = false;
   {
-    ++rejected_imu_;
-    ROS_WARN_THROTTLE(5.0, "gait: /imu/data without a valid orientation ignored");
+    std::lock_guard<std::mutex> lock(mutex_);
+    // REP-145: orientation_covariance[0] = -1 means "no orientation".
+    const auto& q = msg->orientation;
+    if (msg->orientation_covariance[0] < 0.0 || !gait_->setImuOrientation(t, q.w, q.x, q.y, q.z))
+    {
+      ++rejected_imu_;
+      ROS_WARN_THROTTLE(5.0, "gait: /imu/data without a valid orientation ignored");
+    }
+    // Even a rejected sample is the answer a held cycle waits for.
+    last_imu_stamp_ = ros::Time(t);
+    have_imu_stamp_ = true;
+    if (pending_ && pending_->stamp == last_imu_stamp_)
+    {
+      imu_wait_timer_.stop();
+      const PendingCycle p = *pending_;
+      pending_.reset();
+      have = runCycle(*p.msg, p.stamp, messages);
+    }
+  }
+  if (have)
+  {
+    finishCycle(messages);
+  }
+}
+
+void GaitRos::imuWaitTimeout(const ros::WallTimerEvent& /*event*/)
+{
+  CycleMessages messages;
+  bool have = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pending_)
+    {
+      return;
+    }
+    const PendingCycle p = *pending_;
+    pending_.reset();
+    ++imu_wait_timeouts_;
+    ROS_WARN_THROTTLE(5.0, "gait: no /imu/data stamped %.4f within %.3f s (wall): cycle run with the latest sample",
+                      p.stamp.toSec(), lockstep_imu_wait_);
+    have = runCycle(*p.msg, p.stamp, messages);
+  }
+  if (have)
+  {
+    finishCycle(messages);
+  }
+}
+
+void GaitRos::cmdVelStampedCallback(const geometry_msgs::TwistStamped::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  StampedCommand c;
+  c.stamp = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
+  c.vx = msg->twist.linear.x;
+  c.vy = msg->twist.linear.y;
+  c.wz = msg->twist.angular.z;
+  const std::size_t late = schedule_.late();
+  if (!schedule_.add(c, have_cycle_ ? last_t_ : -std::numeric_limits<double>::infinity()))
+  {
+    ROS_WARN_THROTTLE(1.0, "gait: rejected a non-finite cmd_vel_stamped");
+  }
+  else if (schedule_.late() != late)
+  {
+    ROS_WARN_THROTTLE(1.0, "gait: cmd_vel_stamped stamped %.4f arrived after the cycle %.4f: applied at the next cycle",
+                      c.stamp, last_t_);
   }
 }
 
@@ -507,6 +655,15 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("rejected cmd_vel", gait_->rejectedCommands());
   stat.add("rejected imu", rejected_imu_);
   stat.add("incomplete joint_states", incomplete_joint_states_);
+  stat.add("lockstep", lockstep_);
+  stat.add("cycles held for /imu/data", imu_waits_);
+  stat.add("held cycles run without their /imu/data (wait bound passed)", imu_wait_timeouts_);
+  stat.add("held cycles run without their /imu/data (next /joint_states came)", imu_wait_preempted_);
+  stat.add("cmd_vel_stamped received", schedule_.received());
+  stat.add("cmd_vel_stamped late (stamp before the last cycle)", schedule_.late());
+  stat.add("cmd_vel_stamped rejected", schedule_.rejected());
+  stat.add("cmd_vel_stamped pending", schedule_.pending());
+  stat.add("restarts (stamp jumped back)", restarts_);
   stat.add("heading correction active", gait_->heading().active());
   stat.add("heading [rad]", gait_->heading().theta());
   stat.add("heading ref [rad]", gait_->heading().thetaRef());

@@ -7,6 +7,7 @@
 #include <diagnostic_updater/update_functions.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <quadruped_msgs/FootTargets.h>
 #include <quadruped_msgs/GaitState.h>
@@ -28,6 +29,7 @@
 #include <string>
 
 #include "quadruped_gait/GaitConfig.h"
+#include "quadruped_gait/command_schedule.h"
 #include "quadruped_gait/gait_controller.h"
 #include "quadruped_ik/leg_kinematics.h"
 
@@ -52,6 +54,13 @@ private:
   void jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg);
   void cmdVelCallback(const geometry_msgs::Twist::ConstPtr& msg);
   void imuCallback(const sensor_msgs::Imu::ConstPtr& msg);
+  // Lockstep (README "Identical runs"): cmd_vel_stamped applies from its stamp; a /joint_states whose
+  // /imu/data has not arrived yet is held (never blocking a callback) until it does or the wall-clock
+  // bound ~lockstep_imu_wait passes.
+  void cmdVelStampedCallback(const geometry_msgs::TwistStamped::ConstPtr& msg);
+  void imuWaitTimeout(const ros::WallTimerEvent& event);
+  bool imuLive(const ros::Time& stamp) const;
+  void restart(const ros::Time& stamp);
   bool sitDown(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool standUp(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool enableWalking(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
@@ -69,6 +78,14 @@ private:
   void buildMessages(const ros::Time& stamp, const FootTargets& targets, CycleMessages& out);
   visualization_msgs::MarkerArray buildMarkers(const ros::Time& stamp, const FootTargets& targets) const;
   void publish(const CycleMessages& messages);
+  // One control cycle for `msg` stamped `stamp` (under the lock); false if the gait has no targets yet.
+  bool runCycle(const sensor_msgs::JointState& msg, const ros::Time& stamp, CycleMessages& out);
+  void finishCycle(const CycleMessages& messages);  // publish and tick (outside the lock)
+  struct PendingCycle                               // a /joint_states held for its /imu/data (lockstep)
+  {
+    sensor_msgs::JointState::ConstPtr msg;
+    ros::Time stamp;
+  };
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
@@ -89,6 +106,20 @@ private:
   std::array<std::array<int, quadruped_ik::kJointsPerLeg>, kLegs> joint_index_{};
   std::size_t incomplete_joint_states_ = 0;
   std::size_t rejected_imu_ = 0;
+
+  bool lockstep_ = false;
+  double lockstep_imu_wait_ = 0.0;  // [s, wall clock]
+  CommandSchedule schedule_;
+  std::optional<PendingCycle> pending_;
+  ros::WallTimer imu_wait_timer_;
+  ros::Time last_imu_stamp_;
+  bool have_imu_stamp_ = false;
+  bool have_cycle_ = false;
+  std::size_t imu_waits_ = 0;           // cycles held for their /imu/data
+  std::size_t imu_wait_timeouts_ = 0;   // of those, completed with an older sample (bound passed)
+  std::size_t imu_wait_preempted_ = 0;  // of those, completed because the next /joint_states came first
+  std::size_t restarts_ = 0;            // /joint_states stamp jumped back (simulator reset)
+  ros::Subscriber cmd_stamped_sub_;
 
   ros::Subscriber joint_sub_;
   ros::Subscriber cmd_sub_;

@@ -1,0 +1,1 @@
+"""Python side of quadruped_gait: the trial driver helper (quadruped_gait.trial)."""

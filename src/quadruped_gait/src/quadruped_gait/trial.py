@@ -1,0 +1,112 @@
+"""Drive the gait with commands that take effect at defined cycles (README "Identical runs").
+
+/cmd_vel (a Twist, stamped by the gait on arrival) makes a trial depend on when a message happens to
+arrive. This helper sends geometry_msgs/TwistStamped on cmd_vel_stamped instead: the gait applies each
+command from the first cycle whose stamp is >= the command's stamp, and its timeout counts from that
+stamp in sim time. A whole profile is sent ahead of time, one command every `period` (shorter than the
+gait's cmd_timeout), ending with a zero command.
+
+Typical trial:
+    driver = TrialDriver()
+    driver.wait_for_stack()          # sim, gait (and filter) connected and answering
+    driver.restart()                 # /sim/reset: sim, attitude filter and gait start over at t = 0
+    end = driver.send_profile([(2.0, 0.1, 0.0, 0.0), (3.0, 0.0, 0.0, 0.5)], start=3.0)
+    driver.wait_until(end + 0.5)     # sim time, joined to the lockstep through /clock
+"""
+import time
+
+import rospy
+from geometry_msgs.msg import TwistStamped
+from quadruped_msgs.msg import GaitState
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import Empty
+
+
+class TrialError(RuntimeError):
+    pass
+
+
+class TrialDriver:
+    def __init__(self, period=0.1, wall_timeout=120.0):
+        """period [s, sim]: spacing of the repeated commands; wall_timeout [s]: bound of every wait."""
+        self.period_ns = int(round(period * 1e9))
+        self.wall_timeout = wall_timeout
+        self.clock_ns = None  # last /clock [ns]
+        self.state = None     # last /gait/state
+        self.pub = rospy.Publisher("cmd_vel_stamped", TwistStamped, queue_size=100000, tcp_nodelay=True)
+        rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=10, tcp_nodelay=True)
+        rospy.Subscriber("gait/state", GaitState, self._on_state, queue_size=10)
+
+    def _on_clock(self, msg):
+        self.clock_ns = msg.clock.to_nsec()
+
+    def _on_state(self, msg):
+        self.state = msg
+
+    def now(self):
+        """Sim time of the last /clock [s] (None before the first)."""
+        return None if self.clock_ns is None else self.clock_ns * 1e-9
+
+    def _wait(self, condition, what):
+        end = time.monotonic() + self.wall_timeout
+        while not condition():
+            if rospy.is_shutdown():
+                raise TrialError("shut down while waiting for " + what)
+            if time.monotonic() > end:
+                raise TrialError("timed out (%.0f s wall) waiting for %s" % (self.wall_timeout, what))
+            time.sleep(0.002)
+
+    def wait_for_stack(self, mode="standing"):
+        """Waits until /clock runs, the gait listens on cmd_vel_stamped and reports `mode` on /gait/state."""
+        self._wait(lambda: self.clock_ns is not None, "/clock")
+        self._wait(lambda: self.pub.get_num_connections() > 0, "a subscriber of cmd_vel_stamped (gait_node)")
+        self._wait(lambda: self.state is not None and self.state.mode == mode, "/gait/state mode '%s'" % mode)
+
+    def restart(self, settle=0.1):
+        """/sim/reset, then waits until the new timeline has run `settle` s of sim time: by then the gait has
+        seen the stamp jump back and restarted (dropping the old timeline's scheduled commands), so commands
+        sent from now on belong to the new timeline."""
+        rospy.wait_for_service("sim/reset", timeout=self.wall_timeout)
+        before = self.clock_ns
+        rospy.ServiceProxy("sim/reset", Empty)()
+        self._wait(lambda: self.clock_ns is not None and self.clock_ns < before, "/clock to jump back after /sim/reset")
+        self._wait(lambda: self.clock_ns >= int(settle * 1e9), "/clock to reach %.2f s after the reset" % settle)
+
+    def wait_until(self, t):
+        """Blocks until /clock >= t [s] (sim time)."""
+        t_ns = int(round(t * 1e9))
+        self._wait(lambda: self.clock_ns is not None and self.clock_ns >= t_ns, "sim time %.3f s" % t)
+
+    def profile_messages(self, steps, start):
+        """The TwistStamped messages of a profile: steps [(duration, vx, vy, wz)] from sim time `start` [s],
+        each step repeated every period, then a zero command at the end. Returns (messages, end [s])."""
+        msgs = []
+        t_ns = int(round(start * 1e9))
+        for duration, vx, vy, wz in steps:
+            step_end = t_ns + int(round(duration * 1e9))
+            k = t_ns
+            while k < step_end:
+                msgs.append(self._msg(k, vx, vy, wz))
+                k += self.period_ns
+            t_ns = step_end
+        msgs.append(self._msg(t_ns, 0.0, 0.0, 0.0))
+        return msgs, t_ns * 1e-9
+
+    @staticmethod
+    def _msg(stamp_ns, vx, vy, wz):
+        m = TwistStamped()
+        m.header.stamp = rospy.Time(0, stamp_ns)
+        m.header.frame_id = "base_link"
+        m.twist.linear.x, m.twist.linear.y, m.twist.angular.z = vx, vy, wz
+        return m
+
+    def send_profile(self, steps, start, lead=0.5):
+        """Sends a whole profile ahead of time (see profile_messages); returns its end [s, sim]. Raises
+        TrialError if the sim is already within `lead` s of the start (a command could arrive late)."""
+        msgs, end = self.profile_messages(steps, start)
+        self._wait(lambda: self.pub.get_num_connections() > 0, "a subscriber of cmd_vel_stamped (gait_node)")
+        if self.now() is None or self.now() > start - lead:
+            raise TrialError("sim time %s s is not %.2f s before the profile start %.3f s" % (self.now(), lead, start))
+        for m in msgs:
+            self.pub.publish(m)
+        return end
