@@ -102,7 +102,7 @@ IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::v
   }
 
   // Warm start from the previous solution unless it is stale (or time went backwards: sim reset).
-  const bool stale = !have_solution_ || t < t_solution_ || t - t_solution_ > options_.reseed_after;
+  const bool stale = willReseed(t);
   last_reseeded_ = stale && have_measured_;
   if (last_reseeded_)
     ++counters_.reseeds;
@@ -136,5 +136,9 @@ IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::v
   ++counters_.published;
   out.ok = true;
   return out;
+}
+bool IkCycle::willReseed(double t) const
+{
+  return !have_solution_ || t < t_solution_ || t - t_solution_ > options_.reseed_after;
 }
 }  // namespace quadruped_ik

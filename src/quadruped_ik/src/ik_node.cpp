@@ -80,19 +80,49 @@ void IkNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!cycle_->setMeasured(msg->name, msg->position))
+  {
     ROS_WARN_THROTTLE(5.0, "ik_node: ignoring /joint_states without all 12 finite leg joint positions");
+    return;
+  }
+  measured_stamp_ = msg->header.stamp;
+  if (held_targets_ && held_targets_->header.stamp == measured_stamp_)
+  {
+    const quadruped_msgs::FootTargets::ConstPtr held = held_targets_;
+    held_targets_.reset();
+    solveAndPublish(*held);
+  }
 }
 
 void IkNode::onFootTargets(const quadruped_msgs::FootTargets::ConstPtr& msg)
 {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (held_targets_)
+  {
+    // Its /joint_states never came (other stamps): solve it with the latest one rather than stall.
+    const quadruped_msgs::FootTargets::ConstPtr held = held_targets_;
+    held_targets_.reset();
+    solveAndPublish(*held);
+  }
+  // After a jump back in time (sim reset) the latest /joint_states may still be the old timeline's: wait for
+  // the one of this stamp, so that the seed does not depend on which message happened to arrive first.
+  if (cycle_->willReseed(msg->header.stamp.toSec()) && measured_stamp_ > msg->header.stamp)
+  {
+    held_targets_ = msg;
+    ++held_;
+    return;
+  }
+  solveAndPublish(*msg);
+}
+
+void IkNode::solveAndPublish(const quadruped_msgs::FootTargets& msg)
+{
   have_targets_ = true;
   rate_status_->tick();
   targets_.clear();  // a member: its capacity is kept from cycle to cycle
-  for (const auto& p : msg->position)
+  for (const auto& p : msg.position)
     targets_.emplace_back(p.x, p.y, p.z);
   const auto t0 = std::chrono::steady_clock::now();
-  const IkCycleResult r = cycle_->solve(msg->name, targets_, msg->header.stamp.toSec(), msg->header.frame_id);
+  const IkCycleResult r = cycle_->solve(msg.name, targets_, msg.header.stamp.toSec(), msg.header.frame_id);
   const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   solve_time_sum_ += dt;
   solve_time_max_ = std::max(solve_time_max_, dt);
@@ -102,11 +132,11 @@ void IkNode::onFootTargets(const quadruped_msgs::FootTargets::ConstPtr& msg)
   {
     last_error_ = r.error;
     ROS_WARN_THROTTLE(1.0, "ik_node: no /joint_commands for stamp %.6f: %s (%lu cycles failed so far)",
-                      msg->header.stamp.toSec(), last_error_.c_str(),
+                      msg.header.stamp.toSec(), last_error_.c_str(),
                       static_cast<unsigned long>(cycle_->counters().failed));
     return;
   }
-  command_.header.stamp = msg->header.stamp;
+  command_.header.stamp = msg.header.stamp;
   for (std::size_t leg = 0; leg < kLegCount; ++leg)
     for (std::size_t j = 0; j < kJointsPerLeg; ++j)
       command_.position[leg * kJointsPerLeg + j] = r.q[leg](static_cast<Eigen::Index>(j));
@@ -137,6 +167,7 @@ void IkNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("unreachable legs", c.unreachable_legs);
   stat.add("ignored joint_states", c.bad_joint_states);
   stat.add("seeded from joint_states", c.reseeds);
+  stat.add("targets held for their joint_states (reseed)", held_);
   stat.add("last failure", last_error_);
   if (solves_since_report_ > 0)
   {

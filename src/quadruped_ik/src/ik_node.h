@@ -30,6 +30,7 @@ private:
   void onFootTargets(const quadruped_msgs::FootTargets::ConstPtr& msg);
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void solveAndPublish(const quadruped_msgs::FootTargets& msg);  // under the lock
 
   ros::NodeHandle nh_, pnh_;
   std::mutex mutex_;  // nodelet managers may run callbacks concurrently
@@ -51,5 +52,11 @@ private:
   bool last_ok_ = true;
   bool have_targets_ = false;
   std::string last_error_;
+  // A solve seeded from the measured joints after a jump back in time uses the /joint_states of the same stamp
+  // (identical runs in lockstep): foot targets that arrive before it are held until it comes (or the next
+  // targets do).
+  ros::Time measured_stamp_;
+  quadruped_msgs::FootTargets::ConstPtr held_targets_;
+  std::uint64_t held_ = 0;
 };
 }  // namespace quadruped_ik

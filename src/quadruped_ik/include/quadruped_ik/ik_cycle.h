@@ -67,6 +67,9 @@ public:
   IkCycleResult solve(const std::vector<std::string>& names, const std::vector<Eigen::Vector3d>& targets, double t,
                       const std::string& frame_id = std::string());
 
+  // True if a solve at stamp t would start from the measured joint angles (no fresh previous solution).
+  bool willReseed(double t) const;
+
   const IkCycleCounters& counters() const
   {
     return counters_;
