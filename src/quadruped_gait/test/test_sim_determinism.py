@@ -101,6 +101,13 @@ class SimDeterminism(unittest.TestCase):
         d.wait_until(end + 0.5)
         wall = time.monotonic() - t0
         end_ns = int(round((end + 0.5) * 1e9))
+        # /clock runs ahead of this subscriber's ground truth: wait for the last message too.
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline:
+            with self.lock:
+                if self.raw and self.raw[-1][0] >= end_ns - CYCLE_NS:
+                    break
+            time.sleep(0.01)
         with self.lock:
             run = [r for r in self.raw if r[0] <= end_ns]
         digest = hashlib.sha256(b"".join(b for _, b in run)).hexdigest()
