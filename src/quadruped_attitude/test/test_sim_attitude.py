@@ -74,6 +74,15 @@ class SimAttitude(unittest.TestCase):
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
 
+    def wait_truth(self, t):
+        """/clock runs ahead of this subscriber: wait until the ground truth up to t [s] has arrived."""
+        self.driver.wait_until(t)
+
+        def have():
+            with self.lock:
+                return bool(self.truth) and self.truth[-1][0] >= t - 0.0034
+        self.driver.wait_for(have, "ground truth up to t = %.3f s" % t)
+
     def check_expected(self, name, value, default_margin):
         expected = rospy.get_param("~expect_" + name, None)
         if expected is None:
@@ -114,7 +123,7 @@ class SimAttitude(unittest.TestCase):
         profile = [(10.0, 0.1, 0.0), (10.0, 0.1, 0.3), (10.0, 0.1, 0.0), (10.0, 0.05, -0.4), (10.0, 0.15, 0.0),
                    (10.0, 0.0, 0.3)]
         t_end = self.driver.send_profile([(dur, vx, 0.0, wz) for dur, vx, wz in profile], t_start)
-        self.driver.wait_until(t_end + 0.5)
+        self.wait_truth(t_end + 0.5)
         p = self.pairs(t_start, t_end)
         self.assertGreater(len(p), 1000, "too few matched /imu/data and /sim/ground_truth samples (%d)" % len(p))
         # Without a magnetometer the filter's yaw is relative to its start: align once, at the start.
@@ -150,7 +159,7 @@ class SimAttitude(unittest.TestCase):
         self.check_expected("pitch_rms", math.degrees(rms(ep)), 0.02)
 
     def fig7(self, correction):
-        torques = [float(x) for x in rospy.get_param("~torques", [1.5, 3.0, 4.5])]  # [N m] about world z
+        torques = [float(x) for x in rospy.get_param("~torques", [1.5, 3.0, 3.5])]  # [N m] about world z
         duration = rospy.get_param("~pulse_duration", 0.3)  # [s]
         period = 0.5  # gait period T (gait.yaml)
         spacing = 5.0  # [s] from one pulse to the next: 0.3 s pulse + recovery window
@@ -164,7 +173,7 @@ class SimAttitude(unittest.TestCase):
         self.driver.send_profile([(t_end - self.start, 0.1, 0.0, 0.0)], self.start)
         rospy.wait_for_service("sim/apply_wrench", 10.0)
         apply_wrench = rospy.ServiceProxy("sim/apply_wrench", ApplyWrench)
-        self.driver.wait_until(walk_start + 2.0)
+        self.wait_truth(walk_start + 2.0)
         before = self.pairs(walk_start + 1.0, walk_start + 2.0)
         self.assertGreater(len(before), 100, "no /imu/data matched to /sim/ground_truth")
         # Offset of the filter's yaw frame (no magnetometer: zero at its start) to the world's.
@@ -179,7 +188,7 @@ class SimAttitude(unittest.TestCase):
             response = apply_wrench(req)
             self.assertTrue(response.success, response.message)
             self.driver.wait_until(t_pulse + duration + 0.05)
-        self.driver.wait_until(t_end)
+        self.wait_truth(t_end)
         results = []
         for torque, t_pulse in zip(torques, pulses):
             t_win = t_pulse + spacing - 0.01

@@ -16,9 +16,9 @@ gaits:
   walk:                    # crawl, one leg at a time (three feet down), lateral sequence bl, fl, br, fr
     offsets: {fr: 0.0, fl: 0.5, br: 0.25, bl: 0.75}
     duty_factor: 0.75
-  pace:                    # lateral pairs alternate
-    offsets: {fr: 0.0, fl: 0.5, br: 0.0, bl: 0.5}
-    duty_factor: 0.6
+  pace:                    # lateral pairs alternate; beta 0.75 (0.6 rolls the body off the one-sided support line:
+    offsets: {fr: 0.0, fl: 0.5, br: 0.0, bl: 0.5}   # 0.02 m/s at 0.1 commanded, 0.4 rad/s turn, 17 deg tilt in sim)
+    duty_factor: 0.75
 
 # --- foot trajectories (eqs. 3-9) ---------------------------------------------------------------
 body_height: 0.15          # h [m], base_link above the ground [Table 1]; stance foot-sphere centre at

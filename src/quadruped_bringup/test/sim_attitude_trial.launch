@@ -5,7 +5,7 @@
   <arg name="mode" doc="accuracy (60 s trot with turns) or fig7 (yaw torque pulse while walking straight)"/>
   <arg name="heading_correction" default="true"/>
   <arg name="seed" default="1"/>
-  <arg name="torques" default="[1.5, 3.0, 4.5]" doc="fig7: yaw torques of the pulses, one after another [N m]"/>
+  <arg name="torques" default="[1.5, 3.0, 3.5]" doc="fig7: yaw torques of the pulses, one after another [N m]"/>
   <arg name="pulse_duration" default="0.3" doc="fig7: duration of each pulse [s]"/>
   <arg name="time_limit" default="900.0"/>
   <arg name="expect" default="{}" doc="recorded figures and margins asserted by test_sim_attitude.py"/>

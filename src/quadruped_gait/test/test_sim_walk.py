@@ -61,6 +61,10 @@ class SimWalk(unittest.TestCase):
             self.samples.append((t, p.position.x, p.position.y, p.position.z, yaw_of(p.orientation),
                                  tilt_of(p.orientation)))
 
+    def last_stamp(self):
+        with self.lock:
+            return self.samples[-1][0] if self.samples else -1.0
+
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
 
@@ -93,6 +97,7 @@ class SimWalk(unittest.TestCase):
         d.send_profile([(settle + duration, vx, vy, wz)], start)
         t0, t1 = start + settle, start + settle + duration
         d.wait_until(t1 + 0.01)
+        d.wait_for(lambda: self.last_stamp() >= t1 - 0.0034, "ground truth up to t = %.3f s" % t1)
         with self.lock:
             window = [s for s in self.samples if t0 <= s[0] <= t1]
         self.assertGreater(len(window), 10, "no ground truth received")
@@ -112,7 +117,7 @@ class SimWalk(unittest.TestCase):
         min_z = min(s[3] for s in window)
         max_tilt = max(s[5] for s in window)
         print("RESULT vx=%.3f vy=%.3f wz=%.3f t=%.2f along=%.4f across=%.4f v_along=%.4f v_across=%.4f "
-              "yaw_rate=%.4f drift=%.4f min_z=%.4f max_tilt_deg=%.2f samples=%d fallen=%s" % (
+              "yaw_rate=%.4f drift=%.5f min_z=%.4f max_tilt_deg=%.2f samples=%d fallen=%s" % (
                   vx, vy, wz, dt, along, across, along / dt, across / dt, yaw_total / dt, drift, min_z,
                   math.degrees(max_tilt), len(window), self.fallen))
 

@@ -77,6 +77,11 @@ class TrialDriver:
         t_ns = int(round(t * 1e9))
         self._wait(lambda: self.clock_ns is not None and self.clock_ns >= t_ns, "sim time %.3f s" % t)
 
+    def wait_for(self, condition, what):
+        """Blocks until condition() is true (bounded by wall_timeout), e.g. until a subscriber of the test has
+        the messages up to a stamp (/clock runs ahead of them)."""
+        self._wait(condition, what)
+
     def profile_messages(self, steps, start):
         """The TwistStamped messages of a profile: steps [(duration, vx, vy, wz)] from sim time `start` [s],
         each step repeated every period, then a zero command at the end. Returns (messages, end [s])."""
