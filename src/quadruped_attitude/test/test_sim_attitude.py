@@ -143,6 +143,7 @@ class SimAttitude(unittest.TestCase):
                       math.degrees(max(abs(x) for x in ep)), math.degrees(offset), self.fallen))
         print(result)
         rospy.loginfo(result)
+        print("fallbacks (cumulative since start): %s" % self.driver.fallback_report())
         step = max(1, len(p) // 30)
         print("heading error every %.1f s [deg]: %s" % (step / 300.0, " ".join(
             "%.2f" % math.degrees(x) for x in eh[::step])))
@@ -219,6 +220,7 @@ class SimAttitude(unittest.TestCase):
             print("deviation [deg] at t after the pulse start: %s" % " ".join(
                 "%.1f:%.1f" % (t, math.degrees(x)) for t, x in dev[::step]))
         print("RESULT fig7 correction %s fallen %s" % ("on" if correction else "off", self.fallen))
+        print("fallbacks (cumulative since start): %s" % self.driver.fallback_report())
         self.assertFalse(self.fallen, "the robot fell")
         peaks = [math.degrees(r[1]) for r in results]
         self.assertEqual(peaks, sorted(peaks), "a larger pulse should turn the robot further")

@@ -17,6 +17,8 @@
     <rosparam command="load" file="$(find quadruped_bringup)/config/sim.yaml"/>
     <param name="lockstep" value="true"/>
     <param name="real_time_factor" value="0.0"/>
+    <!-- Identical runs on a loaded machine: wait (wall clock) rather than step without the commands. -->
+    <param name="lockstep_timeout" value="5.0"/>
     <param name="physics/seed" value="$(arg seed)"/>
     <!-- An uncalibrated zero-rate offset (about 1 deg/s): the filter has to learn it at the first rest. -->
     <param name="imu/gyro_bias_initial_std" value="0.02"/>
@@ -28,6 +30,7 @@
   <include file="$(find quadruped_gait)/launch/gait.launch">
     <arg name="config" value="$(find quadruped_bringup)/config/gait.yaml"/>
     <arg name="lockstep" value="true"/>
+    <arg name="overrides" value="$(find quadruped_bringup)/test/lockstep_trial.yaml"/>
   </include>
   <param name="gait_node/heading_correction" value="$(arg heading_correction)"/>
   <include file="$(find quadruped_bringup)/launch/attitude.launch">

@@ -15,6 +15,8 @@
     <rosparam command="load" ns="initial/joints" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <param name="lockstep" value="true"/>
     <param name="real_time_factor" value="0.0"/>
+    <!-- Identical runs on a loaded machine: wait (wall clock) rather than step without the commands. -->
+    <param name="lockstep_timeout" value="5.0"/>
     <param name="physics/seed" value="$(arg seed)"/>
     <param name="imu/gyro_bias_initial_std" value="0.02"/>
   </node>
@@ -29,6 +31,7 @@
   <include file="$(find quadruped_gait)/launch/gait.launch">
     <arg name="config" value="$(find quadruped_bringup)/config/gait.yaml"/>
     <arg name="lockstep" value="true"/>
+    <arg name="overrides" value="$(find quadruped_bringup)/test/lockstep_trial.yaml"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
   </include>
   <include file="$(find quadruped_bringup)/launch/attitude.launch">

@@ -121,6 +121,7 @@ class SimWalk(unittest.TestCase):
                   vx, vy, wz, dt, along, across, along / dt, across / dt, yaw_total / dt, drift, min_z,
                   math.degrees(max_tilt), len(window), self.fallen))
 
+        print("fallbacks (cumulative since start): %s" % d.fallback_report())
         self.assertGreaterEqual(dt, duration - 0.01)
         self.assertFalse(self.fallen, "the robot fell")
         self.assertLess(max_tilt, math.radians(30.0), "body tilted too far")

@@ -16,10 +16,16 @@ Typical trial:
 import time
 
 import rospy
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped
 from quadruped_msgs.msg import GaitState
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Empty
+
+
+# Diagnostics that say a cycle ran without one of its inputs (then the run is not reproducible).
+FALLBACKS = ("missed deadlines", "held cycles run without their /imu/data (wait bound passed)",
+             "cmd_vel_stamped late (stamp before the last cycle)")
 
 
 class TrialError(RuntimeError):
@@ -36,12 +42,24 @@ class TrialDriver:
         self.pub = rospy.Publisher("cmd_vel_stamped", TwistStamped, queue_size=100000, tcp_nodelay=True)
         rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=10, tcp_nodelay=True)
         rospy.Subscriber("gait/state", GaitState, self._on_state, queue_size=10)
+        self.fallbacks = {}  # "<status name>: <key>" -> count, from /diagnostics
+        rospy.Subscriber("diagnostics", DiagnosticArray, self._on_diag, queue_size=100)
 
     def _on_clock(self, msg):
         self.clock_ns = msg.clock.to_nsec()
 
     def _on_state(self, msg):
         self.state = msg
+
+    def _on_diag(self, msg):
+        for status in msg.status:
+            for kv in status.values:
+                if kv.key in FALLBACKS:
+                    self.fallbacks[status.name + ": " + kv.key] = kv.value
+
+    def fallback_report(self):
+        """The fallback counters seen so far (since the nodes started), e.g. for a trial's RESULT line."""
+        return ", ".join("%s %s" % kv for kv in sorted(self.fallbacks.items()))
 
     def now(self):
         """Sim time of the last /clock [s] (None before the first)."""
