@@ -44,7 +44,8 @@ class SimAttitude(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
         self.truth = []  # (t, roll, pitch, yaw) of the current timeline
-        self.est = {}    # stamp (ns) -> (roll, pitch, yaw)
+        self.est = {}    # stamp (ns) -> (roll, pitch, yaw) of the current timeline
+        self.last_est = 0
         self.fallen = False
         rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=None, tcp_nodelay=True)
         rospy.Subscriber("imu/data", Imu, self.on_imu, queue_size=None, tcp_nodelay=True)
@@ -62,7 +63,11 @@ class SimAttitude(unittest.TestCase):
 
     def on_imu(self, msg):
         with self.lock:
-            self.est[msg.header.stamp.to_nsec()] = rpy(msg.orientation)
+            stamp = msg.header.stamp.to_nsec()
+            if self.est and stamp < self.last_est:
+                self.est = {}  # /sim/reset: a new timeline
+            self.last_est = stamp
+            self.est[stamp] = rpy(msg.orientation)
 
     def on_diag(self, msg):
         for s in msg.status:
@@ -107,10 +112,6 @@ class SimAttitude(unittest.TestCase):
         mode = rospy.get_param("~mode")
         d = self.driver
         d.wait_for_stack()
-        d.restart()
-        with self.lock:
-            self.est = {}
-        self.fallen = False
         # Stand still until then: the filter sees rest and learns the gyro bias.
         self.start = rospy.get_param("~start", 5.5)
         if mode == "accuracy":
@@ -122,7 +123,8 @@ class SimAttitude(unittest.TestCase):
         t_start = self.start
         profile = [(10.0, 0.1, 0.0), (10.0, 0.1, 0.3), (10.0, 0.1, 0.0), (10.0, 0.05, -0.4), (10.0, 0.15, 0.0),
                    (10.0, 0.0, 0.3)]
-        t_end = self.driver.send_profile([(dur, vx, 0.0, wz) for dur, vx, wz in profile], t_start)
+        t_end = self.driver.start_trial([(dur, vx, 0.0, wz) for dur, vx, wz in profile], t_start)
+        self.fallen = False
         self.wait_truth(t_end + 0.5)
         p = self.pairs(t_start, t_end)
         self.assertGreater(len(p), 1000, "too few matched /imu/data and /sim/ground_truth samples (%d)" % len(p))
@@ -171,7 +173,8 @@ class SimAttitude(unittest.TestCase):
         walk_start = -(-int(round(self.start * 1e9)) // cycle_ns) * cycle_ns * 1e-9
         pulses = [walk_start + 6 * period + i * spacing - 0.001 for i in range(len(torques))]
         t_end = pulses[-1] + spacing
-        self.driver.send_profile([(t_end - self.start, 0.1, 0.0, 0.0)], self.start)
+        self.driver.start_trial([(t_end - self.start, 0.1, 0.0, 0.0)], self.start)
+        self.fallen = False
         rospy.wait_for_service("sim/apply_wrench", 10.0)
         apply_wrench = rospy.ServiceProxy("sim/apply_wrench", ApplyWrench)
         self.wait_truth(walk_start + 2.0)

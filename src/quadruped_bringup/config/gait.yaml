@@ -54,7 +54,7 @@ lockstep: false            # true in the simulator's lockstep (sim.launch sets i
                            # (held, not blocking) for the /imu/data of the same stamp; off on the robot
 lockstep_imu_wait: 0.4     # [s, wall clock] longest hold; then the cycle runs with the latest /imu/data (counted in
                            # diagnostics); below the simulator's lockstep_timeout (0.5 s). Trials raise both
-                           # (4 s, 5 s): on a loaded machine 0.2 s passed once in a trial
+                           # (1.5 s, 2 s): on a loaded machine 0.2 s passed once in a trial
 
 # --- command conditioning -----------------------------------------------------------------------
 cmd_timeout: 0.5           # [s] no /cmd_vel for this long: stop and return the feet to the nominal stance

@@ -18,7 +18,7 @@
     <param name="lockstep" value="true"/>
     <param name="real_time_factor" value="0.0"/>
     <!-- Identical runs on a loaded machine: wait (wall clock) rather than step without the commands. -->
-    <param name="lockstep_timeout" value="5.0"/>
+    <param name="lockstep_timeout" value="2.0"/>
     <param name="physics/seed" value="$(arg seed)"/>
     <!-- An uncalibrated zero-rate offset (about 1 deg/s): the filter has to learn it at the first rest. -->
     <param name="imu/gyro_bias_initial_std" value="0.02"/>

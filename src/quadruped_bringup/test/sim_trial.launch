@@ -26,8 +26,8 @@
   <!-- Declared after the include, so these override sim.yaml. -->
   <param name="sim_node/physics/seed" value="$(arg seed)"/>
   <!-- Identical runs on a loaded machine: wait (wall clock) rather than run a cycle without its inputs. -->
-  <param name="sim_node/lockstep_timeout" value="5.0"/>
-  <param name="gait_node/lockstep_imu_wait" value="4.0"/>
+  <param name="sim_node/lockstep_timeout" value="2.0"/>
+  <param name="gait_node/lockstep_imu_wait" value="1.5"/>
   <group if="$(eval terrain == 'rough')">
     <param name="sim_node/terrain/type" value="csv"/>
     <param name="sim_node/terrain/csv_file" value="$(find quadruped_bringup)/test/data/rough_slope.csv"/>

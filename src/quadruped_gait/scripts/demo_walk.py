@@ -6,7 +6,7 @@ Each step is (duration [s], vx [m/s], vy [m/s], wz [rad/s]); override with the ~
 (cmd_vel_stamped, sim time; quadruped_gait.trial), so every step starts at a defined cycle.
 """
 import rospy
-from quadruped_gait.trial import TrialDriver, TrialError
+from quadruped_gait.trial import TooLate, TrialDriver, TrialError
 
 DEFAULT_SCRIPT = [
     [3.0, 0.0, 0.0, 0.0],
@@ -29,7 +29,11 @@ def main():
     start = driver.now() + LEAD
     while not rospy.is_shutdown():
         rospy.loginfo("demo_walk: script of %d steps from t = %.2f s", len(script), start)
-        end = driver.send_profile(script, start, lead=0.2)
+        try:
+            end = driver.send_profile(script, start, lead=0.2)
+        except TooLate:
+            start = driver.now() + LEAD  # this process was slow (a loaded machine): start a little later
+            continue
         if not repeat:
             break
         # Send the next round before this one ends.

@@ -95,8 +95,7 @@ class SimDeterminism(unittest.TestCase):
 
     def run_trial(self, label):
         d = self.driver
-        d.restart()
-        end = d.send_profile(PROFILE, START)
+        end = d.start_trial(PROFILE, START)
         t0 = time.monotonic()
         d.wait_until(end + 0.5)
         wall = time.monotonic() - t0

@@ -92,9 +92,8 @@ class SimWalk(unittest.TestCase):
 
         d = self.driver
         d.wait_for_stack()
-        d.restart()
-        self.fallen = False
-        d.send_profile([(settle + duration, vx, vy, wz)], start)
+        d.start_trial([(settle + duration, vx, vy, wz)], start)
+        self.fallen = False  # (the latched /sim/fallen of the reset has arrived: it precedes t = 0.1 s)
         t0, t1 = start + settle, start + settle + duration
         d.wait_until(t1 + 0.01)
         d.wait_for(lambda: self.last_stamp() >= t1 - 0.0034, "ground truth up to t = %.3f s" % t1)

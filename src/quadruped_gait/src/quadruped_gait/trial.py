@@ -9,8 +9,8 @@ gait's cmd_timeout), ending with a zero command.
 Typical trial:
     driver = TrialDriver()
     driver.wait_for_stack()          # sim, gait (and filter) connected and answering
-    driver.restart()                 # /sim/reset: sim, attitude filter and gait start over at t = 0
-    end = driver.send_profile([(2.0, 0.1, 0.0, 0.0), (3.0, 0.0, 0.0, 0.5)], start=3.0)
+    # /sim/reset (sim, attitude filter and gait start over at t = 0), then the profile, sent ahead of time
+    end = driver.start_trial([(2.0, 0.1, 0.0, 0.0), (3.0, 0.0, 0.0, 0.5)], start=3.0)
     driver.wait_until(end + 0.5)     # sim time, joined to the lockstep through /clock
 """
 import time
@@ -29,6 +29,10 @@ FALLBACKS = ("missed deadlines", "held cycles run without their /imu/data (wait 
 
 
 class TrialError(RuntimeError):
+    pass
+
+
+class TooLate(TrialError):
     pass
 
 
@@ -90,6 +94,18 @@ class TrialDriver:
         self._wait(lambda: self.clock_ns is not None and self.clock_ns < before, "/clock to jump back after /sim/reset")
         self._wait(lambda: self.clock_ns >= int(settle * 1e9), "/clock to reach %.2f s after the reset" % settle)
 
+    def start_trial(self, steps, start, attempts=3):
+        """restart() and send_profile(steps, start); if this process was too slow to send the profile before the
+        sim got near its start (a loaded machine), restart and try again: every attempt is the same trial.
+        Returns the profile's end [s]."""
+        for attempt in range(attempts):
+            self.restart()
+            try:
+                return self.send_profile(steps, start)
+            except TooLate as e:
+                rospy.logwarn("trial: %s; restarting (attempt %d of %d)", e, attempt + 2, attempts)
+        raise TrialError("could not send the profile in time in %d attempts" % attempts)
+
     def wait_until(self, t):
         """Blocks until /clock >= t [s] (sim time)."""
         t_ns = int(round(t * 1e9))
@@ -129,7 +145,7 @@ class TrialDriver:
         msgs, end = self.profile_messages(steps, start)
         self._wait(lambda: self.pub.get_num_connections() > 0, "a subscriber of cmd_vel_stamped (gait_node)")
         if self.now() is None or self.now() > start - lead:
-            raise TrialError("sim time %s s is not %.2f s before the profile start %.3f s" % (self.now(), lead, start))
+            raise TooLate("sim time %s s is not %.2f s before the profile start %.3f s" % (self.now(), lead, start))
         for m in msgs:
             self.pub.publish(m)
         return end
