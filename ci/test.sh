@@ -22,8 +22,8 @@ ws_source
 # Old results would be counted again: start from none.
 find build -path '*/test_results/*' \( -name '*.xml' -o -name '*.txt' \) -delete 2>/dev/null || true
 # Test binaries build in parallel; the tests then run one at a time (make -j1, one package at a
-# time): the simulator trials run in lockstep as fast as the CPU allows, and two at once would
-# starve each other's asynchronous inputs (/cmd_vel, /imu/data).
+# time). The simulator trials no longer depend on it (every input is part of the lockstep:
+# quadruped_gait README "Identical runs"), but they use the CPU fully, and this machine has 2 cores.
 packages=$(catkin list --unformatted --quiet)
 catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD_JOBS:-$(nproc)}" \
   --catkin-make-args tests -- $packages
