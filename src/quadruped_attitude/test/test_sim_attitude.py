@@ -177,12 +177,6 @@ class SimAttitude(unittest.TestCase):
         self.fallen = False
         rospy.wait_for_service("sim/apply_wrench", 10.0)
         apply_wrench = rospy.ServiceProxy("sim/apply_wrench", ApplyWrench)
-        self.wait_truth(walk_start + 2.0)
-        before = self.pairs(walk_start + 1.0, walk_start + 2.0)
-        self.assertGreater(len(before), 100, "no /imu/data matched to /sim/ground_truth")
-        # Offset of the filter's yaw frame (no magnetometer: zero at its start) to the world's.
-        offset = math.atan2(sum(math.sin(e[2] - tr[2]) for _, tr, e in before),
-                            sum(math.cos(e[2] - tr[2]) for _, tr, e in before))
         # The simulator keeps one pending pulse: request each once the previous one is over (seconds ahead).
         for torque, t_pulse in zip(torques, pulses):
             req = ApplyWrenchRequest()
@@ -193,6 +187,15 @@ class SimAttitude(unittest.TestCase):
             self.assertTrue(response.success, response.message)
             self.driver.wait_until(t_pulse + duration + 0.05)
         self.wait_truth(t_end)
+        with self.lock:
+            n = len([x for x in self.truth if walk_start <= x[0] <= t_end])
+        expected = int(round((t_end - walk_start) / 0.0033))
+        self.assertGreaterEqual(n, expected, "ground truth incomplete: %d of %d samples" % (n, expected))
+        before = self.pairs(walk_start + 1.0, walk_start + 2.0)
+        self.assertGreater(len(before), 100, "no /imu/data matched to /sim/ground_truth")
+        # Offset of the filter's yaw frame (no magnetometer: zero at its start) to the world's.
+        offset = math.atan2(sum(math.sin(e[2] - tr[2]) for _, tr, e in before),
+                            sum(math.cos(e[2] - tr[2]) for _, tr, e in before))
         results = []
         for torque, t_pulse in zip(torques, pulses):
             t_win = t_pulse + spacing - 0.01

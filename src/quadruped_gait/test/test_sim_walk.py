@@ -100,6 +100,9 @@ class SimWalk(unittest.TestCase):
         with self.lock:
             window = [s for s in self.samples if t0 <= s[0] <= t1]
         self.assertGreater(len(window), 10, "no ground truth received")
+        expected = int(round(duration / 0.0033))
+        self.assertGreaterEqual(len(window), expected, "ground truth incomplete: %d of %d samples (recorder fell "
+                                "behind)" % (len(window), expected))
         t0, x0, y0, _, yaw0, _ = window[0]
         t1, x1, y1, _, _, _ = window[-1]
         dt = t1 - t0

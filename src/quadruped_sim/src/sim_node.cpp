@@ -80,7 +80,8 @@ public:
     imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu/data_raw", 10);
     mag_pub_ = nh.advertise<sensor_msgs::MagneticField>("imu/mag", 10);
     force_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("loadcell/force", 10);
-    truth_pub_ = nh.advertise<nav_msgs::Odometry>("sim/ground_truth", 10);
+    // Deep queue: a trial's recorder that falls behind (loaded machine) must not lose ground truth.
+    truth_pub_ = nh.advertise<nav_msgs::Odometry>("sim/ground_truth", 10000);
     fallen_pub_ = nh.advertise<std_msgs::Bool>("sim/fallen", 1, true);
     cmd_sub_ = nh.subscribe("joint_commands", 10, &SimNode::onCommand, this, ros::TransportHints().tcpNoDelay());
     reset_srv_ = nh.advertiseService("sim/reset", &SimNode::onReset, this);
