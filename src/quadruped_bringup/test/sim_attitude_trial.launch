@@ -6,13 +6,14 @@
   <arg name="mode" doc="accuracy (60 s trot with turns) or fig7 (yaw torque pulse while walking straight)"/>
   <arg name="heading_correction" default="true"/>
   <arg name="seed" default="1"/>
-  <arg name="torque" default="3.2" doc="fig7: yaw torque of the pulse [N m] (turns the robot about 25 deg, on and off)"/>
-  <arg name="pulse_duration" default="0.3" doc="fig7: duration of the pulse [s]"/>
+  <arg name="torques" default="[1.5, 3.0, 3.5]" doc="fig7: yaw torques of the pulses, one after another [N m]"/>
+  <arg name="pulse_duration" default="0.3" doc="fig7: duration of each pulse [s]"/>
   <arg name="time_limit" default="900.0"/>
   <!-- Separate processes by default: with nodelets the loop outruns the Python test node, whose sim-time
        sleeps and /sim/ground_truth window then disagree (measured windows of 4.6-11 s for 6 s of command);
        nodelet:=true once the drivers follow a stamped command schedule in lockstep. -->
   <arg name="nodelet" default="false" doc="sim, ik, gait, attitude as nodelets in one process (true) or processes"/>
+  <arg name="expect" default="{}" doc="recorded figures and margins asserted by test_sim_attitude.py"/>
   <arg name="uncalibrated" default="false"
        doc="an uncalibrated zero-rate offset (about 1 deg/s) instead of calibrate_imu's residual"/>
 
@@ -24,9 +25,12 @@
   </include>
   <!-- Declared after the include, so these override sim.yaml and gait.yaml. -->
   <param name="sim_node/physics/seed" value="$(arg seed)"/>
-  <!-- The Python test node falls behind 303 Hz of ground truth on a loaded machine, and the socket then
-       holds seconds of stale samples (measured: a 1.2 s window for 6 s of command): 101 Hz is enough. -->
-  <param name="sim_node/ground_truth_rate" value="101.0"/>
+  <!-- Ground truth at every step (sim.yaml's ground_truth_rate): the test asserts a complete window. A Python
+       recorder that falls behind 303 Hz no longer measures a wrong window: the window is chosen by stamp, the
+       driver waits for its last sample, and sim_node's /sim/ground_truth queue is deep (10000). -->
+  <!-- Identical runs on a loaded machine: wait (wall clock) rather than step without the commands. -->
+  <param name="sim_node/lockstep_timeout" value="2.0"/>
+  <rosparam command="load" ns="gait_node" file="$(find quadruped_bringup)/test/lockstep_trial.yaml"/>
   <!-- The filter has to learn this offset at the first rest (the test stands 4 s before walking). -->
   <param if="$(arg uncalibrated)" name="sim_node/imu/gyro_bias_initial_std" value="0.02"/>
   <param name="gait_node/heading_correction" value="$(arg heading_correction)"/>
@@ -35,7 +39,8 @@
         time-limit="$(arg time_limit)">
     <param name="mode" value="$(arg mode)"/>
     <param name="heading_correction" value="$(arg heading_correction)"/>
-    <param name="torque" value="$(arg torque)"/>
+    <rosparam param="torques" subst_value="true">$(arg torques)</rosparam>
     <param name="pulse_duration" value="$(arg pulse_duration)"/>
+    <rosparam subst_value="true">$(arg expect)</rosparam>
   </test>
 </launch>

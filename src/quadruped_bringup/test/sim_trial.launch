@@ -1,7 +1,8 @@
 <launch>
   <!-- One simulator walking trial (included by the sim_*.test files): sim.launch (sim + ik + gait + attitude
        filter; separate processes, or nodelets with nodelet:=true), lockstep as fast as possible with a fixed seed,
-       and the test node that commands /cmd_vel and measures /sim/ground_truth. -->
+       and the test node that restarts the sim, sends its command profile ahead of time (cmd_vel_stamped) and
+       measures /sim/ground_truth. -->
   <arg name="test_name"/>
   <arg name="vx" default="0.0"/>
   <arg name="vy" default="0.0"/>
@@ -18,6 +19,8 @@
        sleeps and /sim/ground_truth window then disagree (measured windows of 4.6-11 s for 6 s of command);
        nodelet:=true once the drivers follow a stamped command schedule in lockstep. -->
   <arg name="nodelet" default="false" doc="sim, ik, gait, attitude as nodelets in one process (true) or processes"/>
+  <arg name="expect" default="{}"
+       doc="recorded figures and margins asserted by test_sim_walk.py, e.g. {expect_v_along: 0.095, margin_v: 0.003}"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="0.0"/>
@@ -29,9 +32,12 @@
   </include>
   <!-- Declared after the include, so these override sim.yaml. -->
   <param name="sim_node/physics/seed" value="$(arg seed)"/>
-  <!-- The Python test node falls behind 303 Hz of ground truth on a loaded machine, and the socket then
-       holds seconds of stale samples (measured: a 1.2 s window for 6 s of command): 101 Hz is enough. -->
-  <param name="sim_node/ground_truth_rate" value="101.0"/>
+  <!-- Ground truth at every step (sim.yaml's ground_truth_rate): the test asserts a complete window. A Python
+       recorder that falls behind 303 Hz no longer measures a wrong window: the window is chosen by stamp, the
+       driver waits for its last sample, and sim_node's /sim/ground_truth queue is deep (10000). -->
+  <!-- Identical runs on a loaded machine: wait (wall clock) rather than run a cycle without its inputs. -->
+  <param name="sim_node/lockstep_timeout" value="2.0"/>
+  <param name="gait_node/lockstep_imu_wait" value="1.5"/>
   <group if="$(eval terrain == 'rough')">
     <param name="sim_node/terrain/type" value="csv"/>
     <param name="sim_node/terrain/csv_file" value="$(find quadruped_bringup)/test/data/rough_slope.csv"/>
@@ -45,5 +51,6 @@
     <param name="wz" value="$(arg wz)"/>
     <param name="duration" value="$(arg duration)"/>
     <param name="speed_tol" value="$(arg speed_tol)"/>
+    <rosparam subst_value="true">$(arg expect)</rosparam>
   </test>
 </launch>
