@@ -223,12 +223,16 @@ class SimNodeTest(unittest.TestCase):
         standing = self.stand_after_reset()
         z0 = standing.pose.pose.position.z
         self.assertTrue(torque(False).success)
-        limp = self.wait_sim(standing.header.stamp.to_sec() + 1.0)
+        # Timed from /clock (shallow queue, current), not from the ground truth: /sim/ground_truth has a deep
+        # queue, so a subscriber that falls behind a fast loop may still be reading samples from before the call.
+        t_off = max(self.last_clock, standing.header.stamp.to_sec())
+        limp = self.wait_sim(t_off + 1.0)
         # Limp servos: the trunk sinks onto the folded legs.
         self.assertLess(limp.pose.pose.position.z, z0 - 0.03, (z0, limp.pose.pose.position.z))
         self.assertTrue(torque(True).success)
         # Torque on again: the servos follow the (stance) commands and the robot stands back up.
-        up = self.wait_sim(limp.header.stamp.to_sec() + 1.5)
+        t_on = max(self.last_clock, limp.header.stamp.to_sec())
+        up = self.wait_sim(t_on + 1.5)
         self.assertGreater(up.pose.pose.position.z, z0 - 0.01, (z0, up.pose.pose.position.z))
         SimNodeTest.mode = "sine"
         rospy.ServiceProxy("/sim/reset", Empty)()
