@@ -9,9 +9,9 @@
   <arg name="torques" default="[1.5, 3.0, 3.5]" doc="fig7: yaw torques of the pulses, one after another [N m]"/>
   <arg name="pulse_duration" default="0.3" doc="fig7: duration of each pulse [s]"/>
   <arg name="time_limit" default="900.0"/>
-  <!-- Separate processes by default: with nodelets the loop outruns the Python test node, whose sim-time
-       sleeps and /sim/ground_truth window then disagree (measured windows of 4.6-11 s for 6 s of command);
-       nodelet:=true once the drivers follow a stamped command schedule in lockstep. -->
+  <!-- Separate processes by default. With the stamped command schedule (quadruped_gait.trial) the driver no longer
+       has to keep up with the nodelet loop: sim_forward_010 with nodelet:=true passed three times with the same
+       figures as in processes (6.8 s wall vs 7.5 s); the other trials are not yet checked in nodelets. -->
   <arg name="nodelet" default="false" doc="sim, ik, gait, attitude as nodelets in one process (true) or processes"/>
   <arg name="expect" default="{}" doc="recorded figures and margins asserted by test_sim_attitude.py"/>
   <arg name="uncalibrated" default="false"

@@ -15,9 +15,9 @@
   <arg name="time_limit" default="600.0"/>
   <arg name="gait_overrides" default="" doc="optional YAML of gait parameters over gait.yaml"/>
   <arg name="sim_overrides" default="" doc="optional YAML of sim_node parameters over sim.yaml"/>
-  <!-- Separate processes by default: with nodelets the loop outruns the Python test node, whose sim-time
-       sleeps and /sim/ground_truth window then disagree (measured windows of 4.6-11 s for 6 s of command);
-       nodelet:=true once the drivers follow a stamped command schedule in lockstep. -->
+  <!-- Separate processes by default. With the stamped command schedule (quadruped_gait.trial) the driver no longer
+       has to keep up with the nodelet loop: sim_forward_010 with nodelet:=true passed three times with the same
+       figures as in processes (6.8 s wall vs 7.5 s); the other trials are not yet checked in nodelets. -->
   <arg name="nodelet" default="false" doc="sim, ik, gait, attitude as nodelets in one process (true) or processes"/>
   <arg name="expect" default="{}"
        doc="recorded figures and margins asserted by test_sim_walk.py, e.g. {expect_v_along: 0.095, margin_v: 0.003}"/>
