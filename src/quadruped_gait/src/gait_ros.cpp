@@ -550,6 +550,12 @@ void GaitRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
   bool have = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (lockstep_ && have_cycle_ && t > last_t_ + gait_->params().imu_timeout)
+    {
+      // A sample of the old timeline delivered after the restart (callbacks of a nodelet manager run in any
+      // order): feeding it to the restarted gait would make the run depend on that order.
+      return;
+    }
     // REP-145: orientation_covariance[0] = -1 means "no orientation".
     const auto& q = msg->orientation;
     if (msg->orientation_covariance[0] < 0.0 || !gait_->setImuOrientation(t, q.w, q.x, q.y, q.z))
