@@ -16,9 +16,9 @@ gaits:
   walk:                    # crawl, one leg at a time (three feet down), lateral sequence bl, fl, br, fr
     offsets: {fr: 0.0, fl: 0.5, br: 0.25, bl: 0.75}
     duty_factor: 0.75
-  pace:                    # lateral pairs alternate
-    offsets: {fr: 0.0, fl: 0.5, br: 0.0, bl: 0.5}
-    duty_factor: 0.6
+  pace:                    # lateral pairs alternate; beta 0.75 (0.6 rolls the body off the one-sided support line:
+    offsets: {fr: 0.0, fl: 0.5, br: 0.0, bl: 0.5}   # 0.02 m/s at 0.1 commanded, 0.4 rad/s turn, 17 deg tilt in sim)
+    duty_factor: 0.75
 
 # --- foot trajectories (eqs. 3-9) ---------------------------------------------------------------
 body_height: 0.15          # h [m], base_link above the ground [Table 1]; stance foot-sphere centre at
@@ -49,8 +49,18 @@ attitude:
   reference_time: 1.0      # [s] time constant of the reference attitude (a steady slope is kept)
   max_offset: 0.015        # [m] limit of each foot's dz
 
+# --- identical runs in the simulator (README "Identical runs") ------------------------------------
+lockstep: false            # true in the simulator's lockstep (sim.launch sets it): each /joint_states waits
+                           # (held, not blocking) for the /imu/data of the same stamp; off on the robot
+lockstep_imu_wait: 0.4     # [s, wall clock] longest hold; then the cycle runs with the latest /imu/data (counted in
+                           # diagnostics); below the simulator's lockstep_timeout (0.5 s). Trials raise both
+                           # (1.5 s, 2 s): on a loaded machine 0.2 s passed once in a trial
+lockstep_imu_lag: 0.0033    # [s] the /imu/data of a /joint_states stamped t is stamped t minus this: sim.yaml's
+                           # imu/filter_delay rounded to control periods (imu/stamp_subtract_filter_delay; 0 if false)
+
 # --- command conditioning -----------------------------------------------------------------------
 cmd_timeout: 0.5           # [s] no /cmd_vel for this long: stop and return the feet to the nominal stance
+                           # (cmd_vel_stamped: counted from the command's stamp)
 limits:
   max_forward: 0.3         # [m/s] vx <= this
   max_backward: 0.2        # [m/s] vx >= -this

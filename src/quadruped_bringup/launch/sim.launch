@@ -71,6 +71,7 @@
       <arg name="gait" value="$(arg gait)"/>
       <arg name="nodelet" value="$(arg nodelet)"/>
       <arg name="manager" value="$(arg manager)"/>
+      <arg name="lockstep" value="$(arg lockstep)"/>
     </include>
     <node name="ground_truth_to_imu" pkg="quadruped_sim" type="ground_truth_to_imu.py" if="$(arg imu_from_truth)"/>
     <!-- The attitude filter on the simulated MPU-9250 (/imu/data_raw, one sample per control cycle). -->

@@ -87,7 +87,7 @@ IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::v
   }
 
   // Warm start from the previous solution unless it is stale (or time went backwards: sim reset).
-  const bool stale = !have_solution_ || t < t_solution_ || t - t_solution_ > options_.reseed_after;
+  const bool stale = willReseed(t);
   last_reseeded_ = stale && have_measured_;
   if (last_reseeded_)
     ++counters_.reseeds;
@@ -121,5 +121,9 @@ IkCycleResult IkCycle::solve(const std::vector<std::string>& names, const std::v
   out.ok = true;
   out.reached = unreachable == 0;
   return out;
+}
+bool IkCycle::willReseed(double t) const
+{
+  return !have_solution_ || t < t_solution_ || t - t_solution_ > options_.reseed_after;
 }
 }  // namespace quadruped_ik

@@ -134,7 +134,8 @@ SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queu
     force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("loadcell/force", 10);
     button_pub_ = nh_.advertise<std_msgs::Bool>("loadcell/button", 10);
   }
-  truth_pub_ = nh_.advertise<nav_msgs::Odometry>("sim/ground_truth", 10);
+  // Deep queue: a trial's recorder that falls behind (loaded machine) must not lose ground truth.
+  truth_pub_ = nh_.advertise<nav_msgs::Odometry>("sim/ground_truth", 10000);
   fallen_pub_ = nh_.advertise<std_msgs::Bool>("sim/fallen", 1, true);
   reset_srv_ = nh_.advertiseService("sim/reset", &SimRos::onReset, this);
   torque_srv_ = nh_.advertiseService("sim/torque_enable", &SimRos::onTorque, this);
