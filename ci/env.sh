@@ -1,6 +1,6 @@
 # Sourced by every ci/ script: a clean, reproducible environment.
 # PATH is reset so that /usr/bin/python3 is the interpreter catkin and rostest see (a pyenv or
-# virtualenv python3 first on PATH breaks them; DESIGN.md section 11).
+# virtualenv python3 first on PATH breaks them; docs/architecture.md, ROS 1 on Debian 12).
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
 unset PYTHONPATH PYTHONHOME VIRTUAL_ENV PYENV_VERSION PYENV_ROOT CONDA_PREFIX
 unset CMAKE_PREFIX_PATH ROS_PACKAGE_PATH LD_LIBRARY_PATH PKG_CONFIG_PATH ROS_MASTER_URI

@@ -4,7 +4,7 @@
 
 # Bus
 port: /dev/ttyDXL           # serial device; udev/99-quadruped-dynamixel.rules makes this link for the U2D2/FTDI [-]
-baud: 3000000               # [bit/s] XM430 rates 57600..4500000; 300 Hz needs >= 3 Mbps (DESIGN.md section 8)
+baud: 3000000               # [bit/s] XM430 rates 57600..4500000; 300 Hz needs >= 3 Mbps (docs/architecture.md, Hardware)
 rate: 300.0                 # [Hz] control loop (one Sync Read + one Sync Write per cycle); runs slower if the bus cannot
 low_latency: true           # ask the serial driver for ASYNC_LOW_LATENCY [-]
 fast_sync_read: true        # Fast Sync Read (one reply packet, firmware >= 45) instead of Sync Read [-]

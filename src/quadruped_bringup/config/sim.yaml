@@ -7,7 +7,7 @@
 joint_names: [fr_hip_roll, fr_hip_pitch, fr_knee, fl_hip_roll, fl_hip_pitch, fl_knee,
               br_hip_roll, br_hip_pitch, br_knee, bl_hip_roll, bl_hip_pitch, bl_knee]
 
-# --- timing (DESIGN.md section 4) ---
+# --- timing (docs/architecture.md, Control cycle) ---
 lockstep: true            # wait for the /joint_commands stamped like each /joint_states (only while a publisher exists)
 lockstep_timeout: 0.5     # [s, wall clock] give up waiting for a command (counted as a missed deadline)
 real_time_factor: 1.0     # sim seconds per wall second, upper bound in both modes; <= 0: as fast as possible
@@ -22,7 +22,7 @@ physics:
   # direct: dWorldStep (exact LCP, 100x closer to a converged solve than 50 quickstep iterations at the
   # same CPU cost, no jitter at rest); quickstep: dWorldQuickStep (iterative, below). See quadruped_sim README.
   solver: direct
-  iterations: 50          # quickstep iterations (DESIGN.md section 7); unused by the direct solver
+  iterations: 50          # quickstep iterations (docs/architecture.md, Simulator); unused by the direct solver
   sor: 1.3                # quickstep successive over-relaxation factor [-]
   erp: 0.2                # joint error reduction parameter [-]
   cfm: 1.0e-9             # joint constraint force mixing [-]

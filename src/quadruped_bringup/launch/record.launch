@@ -1,6 +1,6 @@
 <launch>
   <!-- Record a trial (works beside sim.launch or robot.launch, or included by them): every topic of
-       DESIGN.md's table except /clock (rosbag play regenerates it with its clock option), plus tf, the gait's state,
+       the topic table of docs/architecture.md except /clock (rosbag play regenerates it with its clock option), plus tf, the gait's state,
        targets and markers, /sim/fallen, the assist topics and the trial driver's events; LZ4 compressed.
        Beside the bag, its record_metadata node writes PREFIX.params.yaml (the parameter server,
        dumped at the start and again at the end), PREFIX.info.yaml (git revision, launch arguments, host)

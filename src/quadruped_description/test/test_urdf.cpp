@@ -1,4 +1,4 @@
-// Checks quadruped.urdf against DESIGN.md section 2: names, mass, limits, inertials, and the nominal
+// Checks quadruped.urdf against docs/architecture.md, The robot: names, mass, limits, inertials, and the nominal
 // stance bounding box. Parsed with urdfdom; the stance pose is computed with KDL from the URDF.
 #include <gtest/gtest.h>
 #include <urdf_model/model.h>

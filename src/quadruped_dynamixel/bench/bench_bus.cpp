@@ -1,6 +1,6 @@
 // bench_bus: one bus cycle (Sync Read or Fast Sync Read of current/velocity/position + Sync Write of goals, 12
-// servos) against the emulator on a pty at 1, 3 and 4 Mbps, versus the wire-time budget (DESIGN.md section 8);
-// CPU time of the driver side per cycle; packet build and parse cost. Prints figures, asserts nothing.
+// servos) against the emulator on a pty at 1, 3 and 4 Mbps, versus the wire-time budget (docs/architecture.md,
+// Hardware); CPU time of the driver side per cycle; packet build and parse cost. Prints figures, asserts nothing.
 //   bench_bus [cycles=500] [usb_latency_timer_s=0]
 #include "quadruped_dynamixel/bus.h"
 #include "quadruped_dynamixel/bus_emulator.h"

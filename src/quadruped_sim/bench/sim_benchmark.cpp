@@ -140,7 +140,7 @@ int main(int argc, char** argv)
         cfg.physics.substeps, seconds);
     run("flat, direct solver", model, flat, cfg, seconds);
     run("bumps 2 cm, direct solver", model, bumps, cfg, seconds);
-    // DESIGN.md section 7's iterative solver, for comparison.
+    // docs/architecture.md, Simulator's iterative solver, for comparison.
     SimConfig quick = cfg;
     quick.physics.solver = quadruped_sim::PhysicsConfig::Solver::kQuickStep;
     quick.physics.substeps = 3;

@@ -1,6 +1,6 @@
 // quadruped_sim/SimNodelet: the SimRos class inside a nodelet manager, so that sim, gait, ik and the
 // attitude filter pass messages as shared pointers. The manager runs callbacks on a thread pool, but this
-// ODE build has no thread-local storage (DESIGN.md section 7): the nodelet owns one thread that builds the
+// ODE build has no thread-local storage (docs/architecture.md, Simulator): the nodelet owns one thread that builds the
 // simulator, steps it and services a private callback queue, so every ODE call and the /joint_commands
 // callback run there.
 #include "sim_ros.h"

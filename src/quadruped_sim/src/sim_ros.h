@@ -1,5 +1,5 @@
 // ROS wrapper of quadruped_sim::Simulator: parameters, the robot's topics (the same as the real robot's
-// drivers), /clock, ground truth, services, diagnostics, and the lockstep loop of DESIGN.md section 4.
+// drivers), /clock, ground truth, services, diagnostics, and the lockstep loop of docs/architecture.md, Control cycle.
 // The one class behind both the sim_node executable and the quadruped_sim/SimNodelet nodelet.
 //
 // Threading: ODE (this build has no thread-local storage) and every callback of this class run on the

@@ -61,7 +61,7 @@ TEST(Model, MassesComAndInertiaMatchUrdfdom)
     if (l->inertial)
       total += l->inertial->mass;
   EXPECT_NEAR(m.totalMass(), total, 1e-12);
-  EXPECT_NEAR(m.totalMass(), 3.1, 1e-9);  // DESIGN.md section 2
+  EXPECT_NEAR(m.totalMass(), 3.1, 1e-9);  // docs/architecture.md, The robot
   EXPECT_EQ(m.bodies().size(), 13u);
   EXPECT_EQ(m.joints().size(), 12u);
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""sim.launch headless: every topic of DESIGN.md section 3 that the simulator provides arrives with
+"""sim.launch headless: every topic of docs/architecture.md, Nodes and topics that the simulator provides arrives with
 the right type and frame, tf has the robot, and the robot stands at the nominal height."""
 import threading
 import time

@@ -8,7 +8,7 @@
 
 namespace quadruped_dynamixel
 {
-// The 12 joints of DESIGN.md section 2, in /joint_states order.
+// The 12 joints of docs/architecture.md, The robot, in /joint_states order.
 const std::vector<std::string>& defaultJointNames();
 
 struct JointMapping

@@ -1,5 +1,5 @@
 // The actuator model, ROS- and ODE-free: XM430-W210-R servos in position mode, as the implicit hinge motor
-// rows of DESIGN.md section 7. Per joint: a P-law velocity target saturated at the no-load speed, reached
+// rows of docs/architecture.md, Simulator. Per joint: a P-law velocity target saturated at the no-load speed, reached
 // with at most the stall torque, and a row CFM 1/b that gives the DC motor's torque-speed line. Commands
 // reach the motors after a latency (a fixed ring, no allocation per step). The Simulator applies row()
 // to each ODE hinge every substep.

@@ -29,7 +29,7 @@ struct PhysicsConfig
     kDirect
   };
   Solver solver = Solver::kDirect;
-  std::int64_t control_period_ns = 3300000;  // [ns] one control cycle (DESIGN.md section 4)
+  std::int64_t control_period_ns = 3300000;  // [ns] one control cycle (docs/architecture.md, Control cycle)
   int substeps = 2;                          // physics steps per control cycle
   double gravity = 9.80665;                  // [m/s^2]
   int iterations = 50;                       // ODE quickstep iterations

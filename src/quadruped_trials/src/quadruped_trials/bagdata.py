@@ -11,7 +11,7 @@ import shutil
 import numpy as np
 import yaml
 
-# Topics of a trial (DESIGN.md table, without /clock) and the extra ones record.launch keeps.
+# Topics of a trial (the topic table of docs/architecture.md, without /clock) and the extra ones record.launch keeps.
 TOPICS = {
     "truth": "/sim/ground_truth",
     "odom": "/odom",
