@@ -31,6 +31,7 @@
   <depend>urdf</depend>
 
   <test_depend>quadruped_description</test_depend>
+  <test_depend>quadruped_gait</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>rostest</test_depend>
 

@@ -99,7 +99,7 @@ AttitudeRos::AttitudeRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   min_freq_ = 0.8 * expected_rate;
   max_freq_ = 1.2 * expected_rate;
 
-  pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data", 10);
+  pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data", quadruped_common::kStreamQueue);
   updater_.setHardwareID("attitude_filter");
   updater_.add("attitude", this, &AttitudeRos::diagnose);
   pub_diag_ = std::make_unique<diagnostic_updater::TopicDiagnostic>(

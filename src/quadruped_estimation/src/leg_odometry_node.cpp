@@ -121,8 +121,12 @@ LegOdometryNode::LegOdometryNode(ros::NodeHandle nh, ros::NodeHandle pnh, const 
   const std::string imu_frame = required<std::string>(pnh_, "imu_frame", kHint);
   publish_tf_ = required<bool>(pnh_, "publish_tf", kHint);
   contact_timeout_ = required<double>(pnh_, "contact_timeout", kHint);
+  imu_lag_ = required<double>(pnh_, "imu_lag", kHint);
+  input_wait_ = required<double>(pnh_, "input_wait", kHint);
   const double expected_rate = required<double>(pnh_, "expected_rate", kHint);
   quadruped_common::requirePositive(contact_timeout_, "contact_timeout");
+  quadruped_common::requireNonNegative(imu_lag_, "imu_lag");
+  quadruped_common::requirePositive(input_wait_, "input_wait");
   quadruped_common::requirePositive(expected_rate, "expected_rate");
   min_rate_ = 0.8 * expected_rate;
   max_rate_ = 1.2 * expected_rate;
@@ -154,6 +158,8 @@ LegOdometryNode::LegOdometryNode(ros::NodeHandle nh, ros::NodeHandle pnh, const 
                                              "imu_frame",
                                              "publish_tf",
                                              "contact_timeout",
+                                             "imu_lag",
+                                             "input_wait",
                                              "expected_rate"});
 
   std::string urdf;
@@ -186,11 +192,13 @@ LegOdometryNode::LegOdometryNode(ros::NodeHandle nh, ros::NodeHandle pnh, const 
     updater_.update();
   });
 
-  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
-  imu_sub_ = nh_.subscribe("imu/data", 100, &LegOdometryNode::onImu, this, ros::TransportHints().tcpNoDelay());
-  gait_sub_ = nh_.subscribe("gait/state", 100, &LegOdometryNode::onGaitState, this, ros::TransportHints().tcpNoDelay());
-  joint_sub_ =
-      nh_.subscribe("joint_states", 100, &LegOdometryNode::onJointStates, this, ros::TransportHints().tcpNoDelay());
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", quadruped_common::kStreamQueue);
+  imu_sub_ = nh_.subscribe("imu/data", quadruped_common::kStreamQueue, &LegOdometryNode::onImu, this,
+                           ros::TransportHints().tcpNoDelay());
+  gait_sub_ = nh_.subscribe("gait/state", quadruped_common::kStreamQueue, &LegOdometryNode::onGaitState, this,
+                            ros::TransportHints().tcpNoDelay());
+  joint_sub_ = nh_.subscribe("joint_states", quadruped_common::kStreamQueue, &LegOdometryNode::onJointStates, this,
+                             ros::TransportHints().tcpNoDelay());
   ROS_INFO("leg odometry: %s in %s (imu_link at %.3f %.3f %.3f m), publishing %s%s", base_frame_.c_str(),
            odom_frame_.c_str(), odom_->config().imu_position.x(), odom_->config().imu_position.y(),
            odom_->config().imu_position.z(), odom_pub_.getTopic().c_str(),
@@ -216,17 +224,34 @@ void LegOdometryNode::onImu(const sensor_msgs::Imu::ConstPtr& msg)
     last_problem_ = "imu/data without orientation";
     return;
   }
-  const ImuResult r = odom_->addImu(msg->header.stamp.toSec(), in);
-  if (r == ImuResult::kRejected)
+  const double t = msg->header.stamp.toSec();
+  if (!imu_buffer_.empty() && t < imu_buffer_.back().first - odom_->config().reset_on_time_jump)
+    imu_buffer_.clear();  // time went back (sim reset, bag loop): the old timeline's samples are of no use
+  imu_buffer_.emplace_back(t, in);
+  last_imu_stamp_ = t;
+  while (imu_buffer_.size() > kMaxImuBuffer)
+    feedImu(1);  // no joint samples (or they stopped): the attitude stays current
+  processPending();
+}
+
+void LegOdometryNode::feedImu(std::size_t n)
+{
+  for (std::size_t i = 0; i < n && !imu_buffer_.empty(); ++i)
   {
-    last_problem_ = "imu sample with NaN/inf, a non-unit quaternion or out of order";
-    ROS_WARN_THROTTLE(5.0,
-                      "leg odometry: IMU sample rejected (NaN/inf, non-unit quaternion or out of order); %lu so far",
-                      static_cast<unsigned long>(odom_->counters().imu_rejected));
-  }
-  else if (r == ImuResult::kReset)
-  {
-    ROS_WARN("leg odometry: IMU time jumped backwards: filter reset");
+    const auto [t, in] = imu_buffer_.front();
+    imu_buffer_.pop_front();
+    const ImuResult r = odom_->addImu(t, in);
+    if (r == ImuResult::kRejected)
+    {
+      last_problem_ = "imu sample with NaN/inf, a non-unit quaternion or out of order";
+      ROS_WARN_THROTTLE(5.0,
+                        "leg odometry: IMU sample rejected (NaN/inf, non-unit quaternion or out of order); %lu so far",
+                        static_cast<unsigned long>(odom_->counters().imu_rejected));
+      continue;
+    }
+    if (r == ImuResult::kReset)
+      ROS_WARN("leg odometry: IMU time jumped backwards: filter reset");
+    last_fed_imu_stamp_ = t;
   }
 }
 
@@ -269,7 +294,7 @@ void LegOdometryNode::onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg
   if (!contacts_.empty() && c.t < contacts_.back().t)
     contacts_.clear();  // time went back (sim reset, bag loop)
   contacts_.push_back(c);
-  while (contacts_.size() > 200)
+  while (contacts_.size() > kMaxPending)
     contacts_.pop_front();
   have_gait_ = true;
   processPending();
@@ -342,9 +367,43 @@ void LegOdometryNode::processPending()
       }
     }
     const bool answered = !contacts_.empty() && contacts_.back().t >= t - 1e-6;
-    const bool gait_silent = pending_.back().first - t > contact_timeout_ || pending_.size() > 90;
-    if (!answered && !gait_silent)
+    // How far the joint stream has run ahead (stamps): beside the lockstep loop the three inputs arrive on
+    // separate connections and one may lag the others by many samples under load; only past input_wait is
+    // an input taken as silent (then the result depends on the load, and it is counted).
+    const double waited = pending_.back().first - t;
+    const bool overrun = waited > input_wait_ || pending_.size() > kMaxPending;
+    const bool gait_silent = overrun;
+    // The IMU sample of this state (the first stamped >= t - imu_lag) and those before it go into the filter
+    // first, and none after it, or the result would depend on which of the two connections delivered first.
+    // A sample from before a time jump (sim reset, bag loop) answers nothing. A stale or silent IMU is not
+    // waited for.
+    const double jump = odom_->config().reset_on_time_jump;
+    std::size_t matching = imu_buffer_.size();
+    for (std::size_t k = 0; k < imu_buffer_.size(); ++k)
+    {
+      if (imu_buffer_[k].first >= t - imu_lag_)
+      {
+        matching = k;
+        break;
+      }
+    }
+    const bool buffered_answer = matching < imu_buffer_.size() && imu_buffer_[matching].first <= t + jump;
+    const bool fed_answer = last_fed_imu_stamp_ >= t - imu_lag_ && last_fed_imu_stamp_ <= t + jump;
+    const bool imu_silent = overrun;
+    if ((!answered && !gait_silent) || (!buffered_answer && !fed_answer && !imu_silent))
       return;
+    if (buffered_answer)
+    {
+      feedImu(matching + 1);
+    }
+    else if (!fed_answer)
+    {
+      ++imu_waits_given_up_;
+      std::size_t older = 0;  // what there is, up to this sample's time
+      while (older < imu_buffer_.size() && imu_buffer_[older].first <= t)
+        ++older;
+      feedImu(older);
+    }
     const bool fresh = c && t - c->t <= contact_timeout_;
     bool any_effort = false;
     for (std::size_t i = 0; i < kLegs; ++i)
@@ -441,6 +500,7 @@ void LegOdometryNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   stat.add("published", published_);
   stat.add("imu samples", c.imu_samples);
   stat.add("imu rejected", c.imu_rejected);
+  stat.add("joint samples processed without their imu sample", imu_waits_given_up_);
   stat.add("joint_states", c.leg_samples);
   stat.add("joint_states late", c.leg_late);
   stat.add("joint_states incomplete", incomplete_joint_states_);

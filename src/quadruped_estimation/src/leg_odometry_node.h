@@ -15,6 +15,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <deque>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -44,6 +45,7 @@ private:
   void onImu(const sensor_msgs::Imu::ConstPtr& msg);
   void onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg);
   void processPending();
+  void feedImu(std::size_t n);  // the first n buffered IMU samples into the filter
   void publish(const ros::Time& stamp);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
@@ -60,6 +62,15 @@ private:
   std::string odom_frame_, base_frame_;
   bool publish_tf_ = true;
   double contact_timeout_ = 0.05;  // [s]
+  double imu_lag_ = 0.005;         // [s] a joint sample at t waits for the IMU sample stamped >= t - imu_lag_
+  // /imu/data samples not yet in the filter: each goes in just before the joint sample it belongs to.
+  static constexpr std::size_t kMaxImuBuffer = 1000;
+  std::deque<std::pair<double, ImuInput>> imu_buffer_;
+  double last_imu_stamp_ = -std::numeric_limits<double>::infinity();      // newest received
+  double last_fed_imu_stamp_ = -std::numeric_limits<double>::infinity();  // newest in the filter
+  std::uint64_t imu_waits_given_up_ = 0;
+  double input_wait_ = 0.3;  // [s] of stamps a joint sample waits for its gait state and IMU sample
+  static constexpr std::size_t kMaxPending = 1000;
 
   // Contact schedule from /gait/state, the last ones by stamp: the joint_states and gait/state streams
   // arrive on separate connections and either may lag under load; each joint sample takes the latest

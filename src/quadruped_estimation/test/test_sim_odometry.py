@@ -1,28 +1,32 @@
 #!/usr/bin/env python3
-"""Simulator trial of the odometry: walk with a constant /cmd_vel and compare /odom_legs (leg odometry) and
+"""Simulator trial of the odometry: walk with a constant command and compare /odom_legs (leg odometry) and
 /odom (gait_node's commanded-velocity odometry) with /sim/ground_truth.
+
+The trial is reproducible (quadruped_gait README "Identical runs"): quadruped_gait.trial restarts the
+simulator (/sim/reset: sim, attitude filter, gait and leg odometry start over at t = 0) and sends the
+command as a stamped profile that takes effect at defined cycles; the leg odometry takes each joint sample
+with its own IMU sample and gait state, so two runs print the same figures.
 
 Both estimates are compared over the walk (from the first command to the end): the displacement each one
 reports, turned by its heading offset to the truth at the start, against the true displacement.
   drift = |R(yaw_true0 - yaw_est0) (p_est1 - p_est0) - (p_true1 - p_true0)|   (planar; 3-D printed too)
   ratio = drift / distance walked (true planar path length)
 Parameters (private): vx, wz [m/s, rad/s]; duration [s] of walking; max_drift_ratio (leg odometry);
-max_heading_error [rad] (leg odometry); stand_time [s] after "standing" before walking (default 1).
+max_heading_error [rad] (leg odometry); start [s] sim time of the first command after the reset (default 3:
+stand-up 1.5 s, then standing).
 Prints RESULT lines (in the test log) and asserts on the leg odometry only.
 """
 import bisect
 import math
 import threading
-import time
 import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from quadruped_msgs.msg import GaitState
 from std_msgs.msg import Bool
 from diagnostic_msgs.msg import DiagnosticArray
+from quadruped_gait.trial import TrialDriver
 
 
 def yaw_of(q):
@@ -39,11 +43,15 @@ class Track:
     def __init__(self):
         self.t = []
         self.s = []
+        self.last = None  # the last message
         self.lock = threading.Lock()
 
     def add(self, msg):
         p = msg.pose.pose
         with self.lock:
+            if self.t and msg.header.stamp.to_sec() < self.t[-1]:
+                self.t, self.s = [], []  # time went back (/sim/reset): the old timeline is of no use
+            self.last = msg
             self.t.append(msg.header.stamp.to_sec())
             self.s.append((p.position.x, p.position.y, p.position.z, yaw_of(p.orientation)))
 
@@ -66,15 +74,13 @@ class SimOdometry(unittest.TestCase):
     def setUp(self):
         self.truth, self.legs, self.command = Track(), Track(), Track()
         self.fallen = False
-        self.mode = None
-        rospy.Subscriber("sim/ground_truth", Odometry, self.truth.add, queue_size=200)
-        rospy.Subscriber("odom_legs", Odometry, self.legs.add, queue_size=200)
-        rospy.Subscriber("odom", Odometry, self.command.add, queue_size=200)
+        # One subscriber per topic: rospy shares one queue between the subscribers of a topic in a process,
+        # and a short one would drop samples when the callbacks fall behind the lockstep loop.
+        rospy.Subscriber("sim/ground_truth", Odometry, self.truth.add, queue_size=100000, tcp_nodelay=True)
+        rospy.Subscriber("odom_legs", Odometry, self.legs.add, queue_size=100000, tcp_nodelay=True)
+        rospy.Subscriber("odom", Odometry, self.command.add, queue_size=100000, tcp_nodelay=True)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
-        rospy.Subscriber("gait/state", GaitState, self.on_state)
-        self.last_legs = None
-        rospy.Subscriber("odom_legs", Odometry, self.on_legs, queue_size=1)
-        self.pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.driver = TrialDriver()
         self.diag = {}
         rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag, queue_size=20)
 
@@ -85,20 +91,6 @@ class SimOdometry(unittest.TestCase):
 
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
-
-    def on_state(self, msg):
-        self.mode = msg.mode
-
-    def on_legs(self, msg):
-        self.last_legs = msg
-
-    def sleep_sim(self, duration, cmd=None):
-        end = rospy.Time.now() + rospy.Duration(duration)
-        rate = rospy.Rate(20.0)
-        while not rospy.is_shutdown() and rospy.Time.now() < end:
-            if cmd is not None:
-                self.pub.publish(cmd)
-            rate.sleep()
 
     def drift(self, track, t0, t1, name):
         a, b = track.at(t0), track.at(t1)
@@ -126,25 +118,17 @@ class SimOdometry(unittest.TestCase):
         duration = rospy.get_param("~duration", 8.0)
         max_ratio = rospy.get_param("~max_drift_ratio")
         max_heading = rospy.get_param("~max_heading_error", 0.05)
-        stand_time = rospy.get_param("~stand_time", 1.0)
+        start = rospy.get_param("~start", 3.0)
 
-        wall_end = time.monotonic() + 120.0
-        # Both odometries must be running before the walk starts (nodes start at their own pace).
-        while not rospy.is_shutdown() and (self.mode != "standing" or self.last_legs is None or
-                                           self.command.at(0.0) is None):
-            self.assertLess(time.monotonic(), wall_end, "gait never reached 'standing' (mode %s) or no /odom_legs"
-                            % self.mode)
-            time.sleep(0.05)
-        self.sleep_sim(stand_time)
-        cmd = Twist()
-        cmd.linear.x, cmd.angular.z = vx, wz
-        t0 = rospy.Time.now().to_sec()
-        self.sleep_sim(duration, cmd)
-        t1 = rospy.Time.now().to_sec()
-        # The estimators run beside the lockstep loop and may lag it under load: wait for them to pass t1.
-        wall_end = time.monotonic() + 30.0
-        while time.monotonic() < wall_end and not all(tr.t and tr.t[-1] >= t1 for tr in (self.legs, self.command)):
-            time.sleep(0.05)
+        d = self.driver
+        d.wait_for_stack()
+        t0 = start
+        t1 = d.start_trial([(duration, vx, 0.0, wz)], start)
+        self.fallen = False  # (the latched /sim/fallen of the reset has arrived: it precedes t = 0.1 s)
+        d.wait_until(t1 + 0.05)
+        # /clock runs ahead of the subscribers, and the estimators beside the lockstep loop may lag it.
+        d.wait_for(lambda: all(tr.t and tr.t[-1] >= t1 for tr in (self.truth, self.legs, self.command)),
+                   "ground truth and both odometries up to t = %.3f s" % t1)
 
         path = self.truth.between(t0, t1)
         self.assertGreater(len(path), 100, "no ground truth received")
@@ -161,7 +145,8 @@ class SimOdometry(unittest.TestCase):
             rospy.loginfo("%s odometry: drift %.4f m over %.4f m (%.2f %%), 3-D %.4f m, heading error %.4f rad",
                           name, planar, dist, 100.0 * planar / dist, full, heading)
         print("DIAG leg odometry: %s" % ", ".join("%s=%s" % kv for kv in sorted(self.diag.items())))
-        msg = self.last_legs
+        print("fallbacks (cumulative since start): %s" % d.fallback_report())
+        msg = self.legs.last
         self.assertIsNotNone(msg)
         self.assertEqual(msg.header.frame_id, "odom")
         self.assertEqual(msg.child_frame_id, "base_link")

@@ -188,9 +188,9 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   min_rate_ = 0.8 * expected_rate_;
   max_rate_ = 1.2 * expected_rate_;
 
-  targets_pub_ = nh_.advertise<quadruped_msgs::FootTargets>("gait/foot_targets", 10);
-  state_pub_ = nh_.advertise<quadruped_msgs::GaitState>("gait/state", 10);
-  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  targets_pub_ = nh_.advertise<quadruped_msgs::FootTargets>("gait/foot_targets", quadruped_common::kStreamQueue);
+  state_pub_ = nh_.advertise<quadruped_msgs::GaitState>("gait/state", quadruped_common::kStreamQueue);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", quadruped_common::kStreamQueue);
   marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("gait/markers", 1);
   sit_srv_ = nh_.advertiseService("gait/sit_down", &GaitRos::sitDown, this);
   stand_srv_ = nh_.advertiseService("gait/stand_up", &GaitRos::standUp, this);

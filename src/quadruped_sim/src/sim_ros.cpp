@@ -121,12 +121,12 @@ SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queu
   if (!hw_)
   {
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", quadruped_common::kStreamQueue);
     cmd_sub_ = nh_.subscribe("joint_commands", 10, &SimRos::onCommand, this, ros::TransportHints().tcpNoDelay());
   }
   // Emulated hardware: the IMU is the one sensor still published by sim_node (see README: mpu9250_node's
   // register code runs against its own SimulatedMpu9250 in tests, not against this simulator).
-  imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data_raw", 10);
+  imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu/data_raw", quadruped_common::kStreamQueue);
   mag_pub_ = nh_.advertise<sensor_msgs::MagneticField>("imu/mag", 10);
   if (!hw_ || pnh_.param<std::string>("loadcell_port", "").empty())
   {
@@ -167,6 +167,7 @@ void SimRos::run(const std::function<bool()>& keep_running)
       publishFallen();
     }
     const ros::Time stamp = stampNow();
+    last_published_ = stamp;
     publish(stamp);
     if (lockstep_ && cmd_sub_.getNumPublishers() > 0)
     {
@@ -511,6 +512,13 @@ void SimRos::pace()
 void SimRos::onCommand(const sensor_msgs::JointState::ConstPtr& msg)
 {
   const std::size_t n = sim_->jointCount();
+  if (lockstep_ && !hw_ && msg->header.stamp > last_published_)
+  {
+    // Stamped after every state of this timeline: an answer to a state from before a /sim/reset, still in
+    // flight. Applied, it would make the run after the reset depend on when the reset came.
+    ++stale_commands_;
+    return;
+  }
   if (msg->position.size() != msg->name.size() || (!msg->velocity.empty() && msg->velocity.size() != msg->name.size()))
   {
     ++bad_commands_;
@@ -610,6 +618,7 @@ void SimRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("clamped command values", c.clamped);
   stat.add("non-finite command values", c.non_finite);
   stat.add("malformed commands", bad_commands_);
+  stat.add("commands from before a reset dropped", stale_commands_);
   stat.add("torque", sim_->torqueEnabled() ? "on" : "off");
   stat.add("fallen", sim_->fallen());
   stat.add("tilt [deg]", sim_->tilt() * 180.0 / M_PI);

@@ -74,9 +74,11 @@ private:
   quadruped_common::JointIndex cmd_index_;
   std::vector<double> cmd_pos_, cmd_vel_;
   ros::Time waiting_for_;
+  ros::Time last_published_;  // stamp of the last state published (lockstep: later commands are stale)
   bool answered_ = false;
   bool reset_requested_ = false;
   bool fallen_published_ = false;
+  std::uint64_t stale_commands_ = 0;
   std::uint64_t missed_ = 0, bad_commands_ = 0, diag_missed_ = 0, diag_bad_ = 0;
   ros::WallTime wall_start_, diag_wall_;
   double sim_start_ = 0.0, diag_sim_ = 0.0;

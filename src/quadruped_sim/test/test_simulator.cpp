@@ -559,6 +559,19 @@ TEST(Lockstep, SameSeedSameJointStatesAndResetRestores)
   EXPECT_FALSE(ta == runTrace(d, 600)) << "the seed has no effect";
 }
 
+TEST(Lockstep, ResetForgetsTheHistory)
+{
+  // /sim/reset comes at whatever time a trial driver is ready: what ran before must not matter.
+  Simulator a(model(), Terrain(TerrainConfig()), standingConfig(model()));
+  Simulator b(model(), Terrain(TerrainConfig()), standingConfig(model()));
+  runTrace(a, 300);
+  runTrace(b, 721);
+  b.setCommand(stance(model()));  // a command still in flight at the reset
+  a.reset();
+  b.reset();
+  EXPECT_TRUE(runTrace(a, 600) == runTrace(b, 600)) << "the run after a reset depends on the run before it";
+}
+
 TEST(Fall, TippedOverIsReported)
 {
   Simulator sim(model(), Terrain(TerrainConfig()), standingConfig(model()));

@@ -4,12 +4,19 @@
 
 #include <ros/ros.h>
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace quadruped_common
 {
+// Publisher queue of the per-cycle streams (/joint_states, /imu/data_raw, /imu/data, /gait/state, /odom, ...).
+// A subscriber beside the lockstep loop (leg odometry, a recorder, a test) may lag it by a second at
+// real_time_factor 0; a message dropped at the publisher would change what it computes. The queue only fills
+// for a lagging connection (about 1 MB at most); subscribers that want the newest sample keep a short queue.
+constexpr std::uint32_t kStreamQueue = 1000;
+
 // The value of a parameter the node cannot run without; throws std::runtime_error naming it and `hint`
 // (e.g. "load quadruped_bringup/config/gait.yaml").
 template <typename T>
