@@ -35,10 +35,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ik_node.test)
   add_rostest(test/ik_nodelet.test)
   # Leg odometry (quadruped_estimation via launch/estimation.launch) against the ground truth, beside the
-  # gait's commanded-velocity odometry.
-  # sim_odometry_rough_slope.test is run by hand for now: the estimator runs outside the lockstep and once found no
-  # sample near the window start (quadruped_estimation README).
-  foreach(trial forward turn)
+  # gait's commanded-velocity odometry; reproducible (quadruped_estimation README "Figures").
+  foreach(trial forward turn rough_slope)
     add_rostest(test/sim_odometry_${trial}.test)
   endforeach()
   # Walker trials of issue 10 (sim_walker_trial.launch + test_sim_walker.py), measured before registering.
@@ -58,7 +56,8 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/sim_${trial}.test)
   endforeach()
   # Identical runs: the same trial twice (beside a CPU hog and a second robot), bit-identical ground truth.
-  # sim_determinism_processes.test is run by hand for now: in the last full run its two runs differed from
-  # t = 0.0099 s (after the reset), as the nodelet variant did before its fix; the nodelet variant stays.
+  # (The processes variant once differed from t = 0.0099 s after the reset: an answer to a state from before
+  # the reset, still in flight, was applied; sim_node now drops it.)
+  add_rostest(test/sim_determinism_processes.test)
   add_rostest(test/sim_determinism_nodelets.test)
 endif()

@@ -9,10 +9,9 @@ imu_frame: imu_link            # [-] frame of /imu/data; its pose in base_frame 
 publish_tf: true               # [-] broadcast tf odom -> base_link (the one publisher of it: gait_node's is off)
 expected_rate: 300.0           # [Hz] /joint_states rate (diagnostics frequency check, +-20 %)
 contact_timeout: 0.05          # [s] /gait/state older than this (vs. the joint stamp): no stance feet known
-input_wait: 0.3                # [s] a /joint_states sample waits for its /gait/state and /imu/data until the joint
-                               # stream is this far ahead (stamps), then is processed without them (counted). Beside
-                               # the lockstep loop the inputs come on separate connections and one may lag by many
-                               # samples: a shorter wait makes the result depend on the machine's load
+input_timeout: 1.0             # [s, wall clock] a /joint_states sample waits for its /gait/state and /imu/data (they
+                               # come on separate connections and may lag by hundreds of samples) unless that input
+                               # has been silent this long: then it is processed without them (counted in diagnostics)
 imu_lag: 0.005                 # [s] a /joint_states sample at t waits for the /imu/data stamped >= t - imu_lag (the
                                # simulator and mpu9250_node stamp one DLPF delay, 0.0033 s, early; + half a period), so
                                # results do not depend on which connection delivers first; a stale IMU is not waited for

@@ -122,11 +122,11 @@ LegOdometryNode::LegOdometryNode(ros::NodeHandle nh, ros::NodeHandle pnh, const 
   publish_tf_ = required<bool>(pnh_, "publish_tf", kHint);
   contact_timeout_ = required<double>(pnh_, "contact_timeout", kHint);
   imu_lag_ = required<double>(pnh_, "imu_lag", kHint);
-  input_wait_ = required<double>(pnh_, "input_wait", kHint);
+  input_timeout_ = required<double>(pnh_, "input_timeout", kHint);
   const double expected_rate = required<double>(pnh_, "expected_rate", kHint);
   quadruped_common::requirePositive(contact_timeout_, "contact_timeout");
   quadruped_common::requireNonNegative(imu_lag_, "imu_lag");
-  quadruped_common::requirePositive(input_wait_, "input_wait");
+  quadruped_common::requirePositive(input_timeout_, "input_timeout");
   quadruped_common::requirePositive(expected_rate, "expected_rate");
   min_rate_ = 0.8 * expected_rate;
   max_rate_ = 1.2 * expected_rate;
@@ -159,7 +159,7 @@ LegOdometryNode::LegOdometryNode(ros::NodeHandle nh, ros::NodeHandle pnh, const 
                                              "publish_tf",
                                              "contact_timeout",
                                              "imu_lag",
-                                             "input_wait",
+                                             "input_timeout",
                                              "expected_rate"});
 
   std::string urdf;
@@ -229,6 +229,8 @@ void LegOdometryNode::onImu(const sensor_msgs::Imu::ConstPtr& msg)
     imu_buffer_.clear();  // time went back (sim reset, bag loop): the old timeline's samples are of no use
   imu_buffer_.emplace_back(t, in);
   last_imu_stamp_ = t;
+  last_imu_wall_ = ros::WallTime::now();
+  have_imu_ = true;
   while (imu_buffer_.size() > kMaxImuBuffer)
     feedImu(1);  // no joint samples (or they stopped): the attitude stays current
   processPending();
@@ -294,6 +296,7 @@ void LegOdometryNode::onGaitState(const quadruped_msgs::GaitState::ConstPtr& msg
   if (!contacts_.empty() && c.t < contacts_.back().t)
     contacts_.clear();  // time went back (sim reset, bag loop)
   contacts_.push_back(c);
+  last_gait_wall_ = ros::WallTime::now();
   while (contacts_.size() > kMaxPending)
     contacts_.pop_front();
   have_gait_ = true;
@@ -366,18 +369,21 @@ void LegOdometryNode::processPending()
         break;
       }
     }
-    const bool answered = !contacts_.empty() && contacts_.back().t >= t - 1e-6;
-    // How far the joint stream has run ahead (stamps): beside the lockstep loop the three inputs arrive on
-    // separate connections and one may lag the others by many samples under load; only past input_wait is
-    // an input taken as silent (then the result depends on the load, and it is counted).
-    const double waited = pending_.back().first - t;
-    const bool overrun = waited > input_wait_ || pending_.size() > kMaxPending;
-    const bool gait_silent = overrun;
+    // Answered by the state of t or a later one of the same timeline (one from before a time jump answers
+    // nothing: the gait's first state after a /sim/reset may come after the first joint samples).
+    const double jump = odom_->config().reset_on_time_jump;
+    const bool answered = !contacts_.empty() && contacts_.back().t >= t - 1e-6 && contacts_.back().t <= t + jump;
+    // Beside the lockstep loop the three inputs arrive on separate connections, and one may lag the others by
+    // hundreds of samples (a socket read brings many at once): a joint sample waits for its gait state and IMU
+    // sample however long, unless that input is dead (nothing for input_timeout, wall clock) or the queue is
+    // full. Only then does the result depend on timing; such cycles are counted.
+    const ros::WallTime now = ros::WallTime::now();
+    const bool overflow = pending_.size() > kMaxPending;
+    const bool gait_silent = overflow || !have_gait_ || (now - last_gait_wall_).toSec() > input_timeout_;
     // The IMU sample of this state (the first stamped >= t - imu_lag) and those before it go into the filter
     // first, and none after it, or the result would depend on which of the two connections delivered first.
     // A sample from before a time jump (sim reset, bag loop) answers nothing. A stale or silent IMU is not
     // waited for.
-    const double jump = odom_->config().reset_on_time_jump;
     std::size_t matching = imu_buffer_.size();
     for (std::size_t k = 0; k < imu_buffer_.size(); ++k)
     {
@@ -389,7 +395,7 @@ void LegOdometryNode::processPending()
     }
     const bool buffered_answer = matching < imu_buffer_.size() && imu_buffer_[matching].first <= t + jump;
     const bool fed_answer = last_fed_imu_stamp_ >= t - imu_lag_ && last_fed_imu_stamp_ <= t + jump;
-    const bool imu_silent = overrun;
+    const bool imu_silent = overflow || !have_imu_ || (now - last_imu_wall_).toSec() > input_timeout_;
     if ((!answered && !gait_silent) || (!buffered_answer && !fed_answer && !imu_silent))
       return;
     if (buffered_answer)

@@ -69,7 +69,9 @@ private:
   double last_imu_stamp_ = -std::numeric_limits<double>::infinity();      // newest received
   double last_fed_imu_stamp_ = -std::numeric_limits<double>::infinity();  // newest in the filter
   std::uint64_t imu_waits_given_up_ = 0;
-  double input_wait_ = 0.3;  // [s] of stamps a joint sample waits for its gait state and IMU sample
+  double input_timeout_ = 1.0;  // [s, wall] an input silent this long is not waited for
+  ros::WallTime last_gait_wall_, last_imu_wall_;
+  bool have_imu_ = false;
   static constexpr std::size_t kMaxPending = 1000;
 
   // Contact schedule from /gait/state, the last ones by stamp: the joint_states and gait/state streams
