@@ -6,7 +6,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/analyze_trial scripts/sweep scripts/run_trial scripts/trial_driver
-                      scripts/replay_attitude bench/measure_spread DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+                      scripts/replay_attitude scripts/soak bench/measure_spread DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch specs DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -20,6 +20,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/replay_launch.test)
   # The sweep spec format, overrides, resume key, table and summaries (no trials).
   add_rostest(test/sweep_spec.test)
+  # The soak's logic and a 40 s soak of random commands against the simulator (launch/soak.launch runs 30 min).
+  add_rostest(test/soak_short.test)
   # test/sweep_local.test (4 trials on a LocalCluster of 2 workers against the same trials alone) is not in the
   # suite: its trial driver still sends /cmd_vel outside the lockstep, so a sweep trial is not the same trial
   # as one run alone (it failed by 0.0099 m/s against a 0.006 m/s tolerance) and it takes 6-9 min here. Run

@@ -15,8 +15,10 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>quadruped_attitude</exec_depend>
   <exec_depend>quadruped_bringup</exec_depend>
+  <exec_depend>quadruped_gait</exec_depend>
   <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
