@@ -1,14 +1,14 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_dynamixel)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater nodelet pluginlib roscpp sensor_msgs
-                                        std_msgs std_srvs urdf)
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater nodelet pluginlib quadruped_common roscpp
+                                        sensor_msgs std_msgs std_srvs urdf)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_emulator
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater nodelet roscpp sensor_msgs std_msgs std_srvs urdf)
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater nodelet quadruped_common roscpp sensor_msgs std_msgs std_srvs urdf)
 
 set(warnings -Wall -Wextra -Werror)
 include_directories(include)

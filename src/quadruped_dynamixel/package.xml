@@ -17,6 +17,7 @@
   <depend>diagnostic_updater</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>quadruped_common</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>

@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.10)
 project(quadruped_loadcell)
 
-find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater geometry_msgs nodelet pluginlib roscpp
-                                        std_msgs std_srvs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs diagnostic_updater geometry_msgs nodelet pluginlib
+                                        quadruped_common roscpp std_msgs std_srvs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SIMAVR REQUIRED simavr)
 pkg_check_modules(LIBELF REQUIRED libelf)
@@ -13,7 +13,7 @@ find_program(MAKE_PROGRAM NAMES make gmake REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nodelet roscpp std_msgs std_srvs)
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs nodelet quadruped_common roscpp std_msgs std_srvs)
 
 set(warnings -Wall -Wextra -Werror)
 include_directories(include)

@@ -19,6 +19,7 @@
   <depend>geometry_msgs</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
+  <depend>quadruped_common</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>

@@ -53,4 +53,10 @@ void requireAtLeast(long long value, long long minimum, const std::string& name)
     fail(name, rule.str().c_str(), static_cast<double>(value));
   }
 }
+
+void requireThat(bool ok, const std::string& what)
+{
+  if (!ok)
+    throw std::invalid_argument("invalid parameter: " + what);
+}
 }  // namespace quadruped_common

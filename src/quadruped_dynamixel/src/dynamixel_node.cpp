@@ -2,6 +2,8 @@
 
 #include "quadruped_dynamixel/xm430.h"
 
+#include <quadruped_common/ros_params.h>
+#include <quadruped_common/validate.h>
 #include <std_srvs/Trigger.h>
 #include <urdf/model.h>
 
@@ -14,28 +16,14 @@ namespace quadruped_dynamixel
 {
 namespace
 {
+using quadruped_common::required;
+using quadruped_common::requireThat;
+const char* const kHint = "quadruped_bringup/config/dynamixel.yaml";
+
 template <typename T>
 T param(const ros::NodeHandle& pnh, const std::string& key, const T& fallback)
 {
-  T value;
-  pnh.param<T>(key, value, fallback);
-  return value;
-}
-
-void require(bool ok, const std::string& what)
-{
-  if (!ok)
-    throw std::invalid_argument("dynamixel_node: invalid parameter: " + what);
-}
-
-template <typename T>
-T requiredParam(const ros::NodeHandle& pnh, const std::string& key)
-{
-  T value;
-  if (!pnh.getParam(key, value))
-    throw std::invalid_argument("dynamixel_node: parameter " + pnh.resolveName(key) +
-                                " is not set (quadruped_bringup/config/dynamixel.yaml)");
-  return value;
+  return quadruped_common::paramOr(pnh, key, fallback);
 }
 }  // namespace
 
@@ -43,9 +31,9 @@ DynamixelNode::DynamixelNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   : nh_(nh), pnh_(pnh), updater_(nh, pnh, name)
 {
   // Parameters are read once; defaults live in DriverConfig/BusOptions and quadruped_bringup/config/dynamixel.yaml.
-  port_path_ = requiredParam<std::string>(pnh_, "port");
-  baud_ = requiredParam<int>(pnh_, "baud");
-  rate_ = requiredParam<double>(pnh_, "rate");
+  port_path_ = required<std::string>(pnh_, "port", kHint);
+  baud_ = required<int>(pnh_, "baud", kHint);
+  rate_ = required<double>(pnh_, "rate", kHint);
   low_latency_ = param<bool>(pnh_, "low_latency", true);
   retry_period_ = param<double>(pnh_, "startup_retry_period", retry_period_);
   sit_down_service_ = param<std::string>(pnh_, "sit_down_service", "/gait/sit_down");
@@ -70,29 +58,29 @@ DynamixelNode::DynamixelNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   c.max_temperature = param<double>(pnh_, "max_temperature", c.max_temperature);
   c.sit_down_time = param<double>(pnh_, "sit_down_time", c.sit_down_time);
 
-  require(xm430::registerFromBaud(baud_) >= 0,
-          "baud must be an XM430 rate (57600, 115200, 1000000, 2000000, "
-          "3000000, 4000000, 4500000)");
-  require(std::isfinite(rate_) && rate_ > 0 && rate_ <= 1000, "rate must be in (0, 1000] Hz");
-  require(std::isfinite(retry_period_) && retry_period_ > 0, "startup_retry_period must be > 0 s");
-  require(std::isfinite(bus_options_.latency) && bus_options_.latency >= 0, "latency must be >= 0 s");
-  require(std::isfinite(bus_options_.timeout_margin) && bus_options_.timeout_margin >= 0,
-          "timeout_margin must be >= 0 s");
-  require(bus_options_.retries >= 0 && bus_options_.retries <= 5, "retries must be in 0..5");
-  require(c.position_p_gain >= 0 && c.position_p_gain <= 16383 && c.position_i_gain >= 0 &&
-              c.position_i_gain <= 16383 && c.position_d_gain >= 0 && c.position_d_gain <= 16383,
-          "position gains must be in 0..16383");
-  require(std::isfinite(c.startup_velocity) && c.startup_velocity > 0 && c.startup_velocity <= xm430::kNoLoadSpeed,
-          "startup_velocity must be in (0, 8.06] rad/s");
-  require(std::isfinite(c.startup_tolerance) && c.startup_tolerance > 0, "startup_tolerance must be > 0 rad");
-  require(std::isfinite(c.startup_timeout_margin) && c.startup_timeout_margin >= 0,
-          "startup_timeout_margin must be >= 0 s");
-  require(c.lost_after_cycles >= 1, "lost_after_cycles must be >= 1");
-  require(std::isfinite(c.estop_hold_time) && c.estop_hold_time >= 0, "estop_hold_time must be >= 0 s");
-  require(std::isfinite(c.status_period) && c.status_period > 0, "status_period must be > 0 s");
-  require(std::isfinite(c.min_voltage) && c.min_voltage >= 0, "min_voltage must be >= 0 V");
-  require(std::isfinite(c.max_temperature) && c.max_temperature > 0, "max_temperature must be > 0 deg C");
-  require(std::isfinite(c.sit_down_time) && c.sit_down_time >= 0, "sit_down_time must be >= 0 s");
+  requireThat(xm430::registerFromBaud(baud_) >= 0,
+              "baud must be an XM430 rate (57600, 115200, 1000000, 2000000, "
+              "3000000, 4000000, 4500000)");
+  requireThat(std::isfinite(rate_) && rate_ > 0 && rate_ <= 1000, "rate must be in (0, 1000] Hz");
+  requireThat(std::isfinite(retry_period_) && retry_period_ > 0, "startup_retry_period must be > 0 s");
+  requireThat(std::isfinite(bus_options_.latency) && bus_options_.latency >= 0, "latency must be >= 0 s");
+  requireThat(std::isfinite(bus_options_.timeout_margin) && bus_options_.timeout_margin >= 0,
+              "timeout_margin must be >= 0 s");
+  requireThat(bus_options_.retries >= 0 && bus_options_.retries <= 5, "retries must be in 0..5");
+  requireThat(c.position_p_gain >= 0 && c.position_p_gain <= 16383 && c.position_i_gain >= 0 &&
+                  c.position_i_gain <= 16383 && c.position_d_gain >= 0 && c.position_d_gain <= 16383,
+              "position gains must be in 0..16383");
+  requireThat(std::isfinite(c.startup_velocity) && c.startup_velocity > 0 && c.startup_velocity <= xm430::kNoLoadSpeed,
+              "startup_velocity must be in (0, 8.06] rad/s");
+  requireThat(std::isfinite(c.startup_tolerance) && c.startup_tolerance > 0, "startup_tolerance must be > 0 rad");
+  requireThat(std::isfinite(c.startup_timeout_margin) && c.startup_timeout_margin >= 0,
+              "startup_timeout_margin must be >= 0 s");
+  requireThat(c.lost_after_cycles >= 1, "lost_after_cycles must be >= 1");
+  requireThat(std::isfinite(c.estop_hold_time) && c.estop_hold_time >= 0, "estop_hold_time must be >= 0 s");
+  requireThat(std::isfinite(c.status_period) && c.status_period > 0, "status_period must be > 0 s");
+  requireThat(std::isfinite(c.min_voltage) && c.min_voltage >= 0, "min_voltage must be >= 0 V");
+  requireThat(std::isfinite(c.max_temperature) && c.max_temperature > 0, "max_temperature must be > 0 deg C");
+  requireThat(std::isfinite(c.sit_down_time) && c.sit_down_time >= 0, "sit_down_time must be >= 0 s");
 
   // Joint limits from the URDF, mapping from YAML (mapping/<joint>/{id, direction, zero_offset}).
   std::string urdf_xml;
@@ -108,9 +96,9 @@ DynamixelNode::DynamixelNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
     JointMapping j;
     j.name = jn;
     const std::string key = "mapping/" + jn + "/";
-    j.id = requiredParam<int>(pnh_, key + "id");
-    j.direction = requiredParam<int>(pnh_, key + "direction");
-    j.zero_offset = requiredParam<double>(pnh_, key + "zero_offset");
+    j.id = required<int>(pnh_, key + "id", kHint);
+    j.direction = required<int>(pnh_, key + "direction", kHint);
+    j.zero_offset = required<double>(pnh_, key + "zero_offset", kHint);
     const auto uj = model.getJoint(jn);
     if (!uj || !uj->limits)
       throw std::runtime_error("dynamixel_node: joint " + jn + " has no <limit> in the URDF");

@@ -1,6 +1,8 @@
 #include "loadcell_bridge.h"
 
 #include <geometry_msgs/WrenchStamped.h>
+#include <quadruped_common/ros_params.h>
+#include <quadruped_common/validate.h>
 #include <std_msgs/Bool.h>
 
 #include <algorithm>
@@ -12,18 +14,12 @@ namespace quadruped_loadcell
 {
 namespace
 {
+using quadruped_common::requireThat;
+
 template <typename T>
 T param(const ros::NodeHandle& pnh, const std::string& key, const T& fallback)
 {
-  T value;
-  pnh.param<T>(key, value, fallback);
-  return value;
-}
-
-void require(bool ok, const std::string& what)
-{
-  if (!ok)
-    throw std::invalid_argument("loadcell_bridge: invalid parameter: " + what);
+  return quadruped_common::paramOr(pnh, key, fallback);
 }
 
 BridgeConfig readCoreConfig(const ros::NodeHandle& pnh)
@@ -60,16 +56,16 @@ LoadcellBridge::LoadcellBridge(ros::NodeHandle nh, ros::NodeHandle pnh, const st
   nc_.silence_reopen = param(pnh_, "silence_reopen", nc_.silence_reopen);
   nc_.reopen_min = param(pnh_, "reopen_min", nc_.reopen_min);
   nc_.reopen_max = param(pnh_, "reopen_max", nc_.reopen_max);
-  require(!nc_.port.empty(), "port must name the serial device");
-  require(SerialPort::supportedBaud(nc_.baud), "baud must be a standard rate (e.g. 115200)");
-  require(!nc_.frame_id.empty(), "frame_id must not be empty");
-  require(std::isfinite(nc_.tare_duration) && nc_.tare_duration > 0.0, "tare_duration must be > 0 s");
-  require(std::isfinite(nc_.tare_max_spread) && nc_.tare_max_spread > 0.0, "tare_max_spread must be > 0 N");
-  require(std::isfinite(nc_.stale_warn) && nc_.stale_warn > 0.0, "stale_warn must be > 0 s");
-  require(std::isfinite(nc_.stale_error) && nc_.stale_error >= nc_.stale_warn, "stale_error must be >= stale_warn");
-  require(std::isfinite(nc_.silence_reopen) && nc_.silence_reopen >= 0.0, "silence_reopen must be >= 0 s");
-  require(std::isfinite(nc_.reopen_min) && nc_.reopen_min > 0.0, "reopen_min must be > 0 s");
-  require(std::isfinite(nc_.reopen_max) && nc_.reopen_max >= nc_.reopen_min, "reopen_max must be >= reopen_min");
+  requireThat(!nc_.port.empty(), "port must name the serial device");
+  requireThat(SerialPort::supportedBaud(nc_.baud), "baud must be a standard rate (e.g. 115200)");
+  requireThat(!nc_.frame_id.empty(), "frame_id must not be empty");
+  requireThat(std::isfinite(nc_.tare_duration) && nc_.tare_duration > 0.0, "tare_duration must be > 0 s");
+  requireThat(std::isfinite(nc_.tare_max_spread) && nc_.tare_max_spread > 0.0, "tare_max_spread must be > 0 N");
+  requireThat(std::isfinite(nc_.stale_warn) && nc_.stale_warn > 0.0, "stale_warn must be > 0 s");
+  requireThat(std::isfinite(nc_.stale_error) && nc_.stale_error >= nc_.stale_warn, "stale_error must be >= stale_warn");
+  requireThat(std::isfinite(nc_.silence_reopen) && nc_.silence_reopen >= 0.0, "silence_reopen must be >= 0 s");
+  requireThat(std::isfinite(nc_.reopen_min) && nc_.reopen_min > 0.0, "reopen_min must be > 0 s");
+  requireThat(std::isfinite(nc_.reopen_max) && nc_.reopen_max >= nc_.reopen_min, "reopen_max must be >= reopen_min");
 
   force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("loadcell/force", 50);
   button_pub_ = nh_.advertise<std_msgs::Bool>("loadcell/button", 50);

@@ -38,6 +38,15 @@ void optional(const ros::NodeHandle& nh, const std::string& name, T& value)
     value = v;
 }
 
+// The parameter's value, or `fallback` (the documented default) if it is unset.
+template <typename T>
+T paramOr(const ros::NodeHandle& nh, const std::string& name, const T& fallback)
+{
+  T value = fallback;
+  optional(nh, name, value);
+  return value;
+}
+
 // A list of exactly `size` numbers; `value` keeps its default if the parameter is unset. Throws
 // std::runtime_error for another length.
 inline void optionalVector(const ros::NodeHandle& nh, const std::string& name, std::size_t size,

@@ -15,4 +15,6 @@ void requireNonNegative(double value, const std::string& name);
 void requireInRange(double value, double lower, double upper, const std::string& name);
 // An integer >= minimum.
 void requireAtLeast(long long value, long long minimum, const std::string& name);
+// Any other rule: throws std::invalid_argument("invalid parameter: " + what) unless ok.
+void requireThat(bool ok, const std::string& what);
 }  // namespace quadruped_common
