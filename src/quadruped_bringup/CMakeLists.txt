@@ -16,6 +16,8 @@ if(CATKIN_ENABLE_TESTING)
   # and sim.launch with the demo and the true attitude.
   add_rostest(test/sim_node.test)
   add_rostest(test/sim_nodelet.test)
+  # sim_node's real_time_factor caps sim time at that multiple of the wall clock.
+  add_rostest(test/sim_pacing.test)
   add_rostest(test/sim_launch.test)
   add_rostest(test/sim_launch_demo.test)
   # launch/attitude.launch on the simulated MPU-9250 register map.
