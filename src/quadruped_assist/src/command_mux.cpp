@@ -5,6 +5,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "quadruped_common/validate.h"
+
 namespace quadruped_assist
 {
 void validate(const std::vector<MuxInput>& inputs)
@@ -26,9 +28,19 @@ void validate(const std::vector<MuxInput>& inputs)
   }
 }
 
-CommandMux::CommandMux(std::vector<MuxInput> inputs) : inputs_(std::move(inputs)), slots_(inputs_.size())
+void validate(const MuxConfig& config)
+{
+  quadruped_common::requireNonNegative(config.twist_delay, "twist_delay");
+  quadruped_common::requireNonNegative(config.max_lead, "max_lead");
+  if (config.stamped && config.max_lead < config.twist_delay)
+    throw std::invalid_argument("max_lead must be >= twist_delay (the mux would reject its own plain inputs)");
+}
+
+CommandMux::CommandMux(std::vector<MuxInput> inputs, const MuxConfig& config)
+  : inputs_(std::move(inputs)), config_(config), slots_(inputs_.size())
 {
   validate(inputs_);
+  validate(config_);
   for (std::size_t i = 0; i < inputs_.size(); ++i)
     order_.push_back(i);
   std::sort(order_.begin(), order_.end(), [this](std::size_t a, std::size_t b) {
@@ -36,14 +48,32 @@ CommandMux::CommandMux(std::vector<MuxInput> inputs) : inputs_(std::move(inputs)
   });
 }
 
-bool CommandMux::set(std::size_t index, double t, const Command& c)
+void CommandMux::noteTime(double t)
 {
-  if (index >= slots_.size() || !std::isfinite(t) || !std::isfinite(c.vx) || !std::isfinite(c.vy) ||
-      !std::isfinite(c.wz))
+  if (have_time_ && t < newest_ - lead())
+  {
+    // The clock went back (a new timeline): no command of the old one may be selected in it. Commands
+    // already timed in the new one (at most max_lead after t: a stamped command that overtook the clock) stay.
+    for (Slot& slot : slots_)
+      if (slot.t > t + lead())
+        slot.valid = false;
+    ++clock_resets_;
+    newest_ = t;
+    return;
+  }
+  newest_ = have_time_ ? std::max(newest_, t) : t;
+  have_time_ = true;
+}
+
+bool CommandMux::set(std::size_t index, double t, const Command& c, double now)
+{
+  if (index >= slots_.size() || !std::isfinite(t) || !std::isfinite(now) || !std::isfinite(c.vx) ||
+      !std::isfinite(c.vy) || !std::isfinite(c.wz) || t > now + lead())
   {
     ++rejected_;
     return false;
   }
+  noteTime(now);
   slots_[index] = Slot{c, t, true};
   return true;
 }
@@ -51,6 +81,8 @@ bool CommandMux::set(std::size_t index, double t, const Command& c)
 MuxSelection CommandMux::select(double t)
 {
   MuxSelection s;
+  if (std::isfinite(t))
+    noteTime(t);
   if (estop_)
   {
     s.estop = true;
@@ -63,15 +95,16 @@ MuxSelection CommandMux::select(double t)
     Slot& slot = slots_[i];
     if (!slot.valid)
       continue;
-    if (slot.t > t)
+    if (slot.t > t + lead())
     {
-      slot.valid = false;  // stamped in the future of t: the clock went back
+      slot.valid = false;  // further in the future of t than any command may be: the clock went back
       continue;
     }
-    if (t - slot.t <= inputs_[i].timeout)
+    if (t - slot.t <= inputs_[i].timeout)  // a command timed after t (scheduled) is fresh
     {
       s.index = static_cast<int>(i);
       s.command = slot.command;
+      s.stamp = slot.t;
       s.name_ = &inputs_[i].name;
       return s;
     }

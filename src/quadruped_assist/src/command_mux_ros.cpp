@@ -2,6 +2,7 @@
 
 #include <quadruped_common/ros_params.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -22,7 +23,11 @@ double number(XmlRpc::XmlRpcValue& v, const std::string& what)
 CommandMuxRos::CommandMuxRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name)
   : nh_(nh), pnh_(pnh), updater_(nh, pnh, name)
 {
-  // ~inputs: a list of {name, topic, priority, timeout} (quadruped_bringup/config/assist.yaml).
+  MuxConfig config;
+  quadruped_common::optional(pnh_, "stamped", config.stamped);
+  quadruped_common::optional(pnh_, "twist_delay", config.twist_delay);
+  quadruped_common::optional(pnh_, "max_lead", config.max_lead);
+  // ~inputs: a list of {name, topic, [stamped_topic,] priority, timeout} (quadruped_bringup/config/assist.yaml).
   XmlRpc::XmlRpcValue list;
   const std::string where = pnh_.resolveName("inputs");
   if (!pnh_.getParam("inputs", list) || list.getType() != XmlRpc::XmlRpcValue::TypeArray || list.size() == 0)
@@ -42,11 +47,22 @@ CommandMuxRos::CommandMuxRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
     in.priority = static_cast<int>(e["priority"]);
     in.timeout = number(e["timeout"], at + "/timeout");
     inputs.push_back(in);
+    std::string stamped_topic;
+    if (e.hasMember("stamped_topic"))
+    {
+      if (e["stamped_topic"].getType() != XmlRpc::XmlRpcValue::TypeString)
+        throw std::invalid_argument("command_mux: " + at + "/stamped_topic must be a string");
+      stamped_topic = static_cast<std::string>(e["stamped_topic"]);
+    }
+    // Stamped mode: an input with a stamped_topic is subscribed there (TwistStamped, timed by its stamp).
     topics_.push_back(static_cast<std::string>(e["topic"]));
+    stamped_.push_back(config.stamped && !stamped_topic.empty());
+    if (stamped_.back())
+      topics_.back() = stamped_topic;
   }
   try
   {
-    mux_ = std::make_unique<CommandMux>(inputs);
+    mux_ = std::make_unique<CommandMux>(inputs, config);
   }
   catch (const std::invalid_argument& e)
   {
@@ -54,23 +70,45 @@ CommandMuxRos::CommandMuxRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   }
   double idle_rate = 10.0;  // [Hz]
   quadruped_common::optional(pnh_, "idle_rate", idle_rate);
-  quadruped_common::warnUnknownParams(pnh_, {"inputs", "idle_rate"});
+  quadruped_common::warnUnknownParams(pnh_, {"inputs", "idle_rate", "stamped", "twist_delay", "max_lead"});
   if (!std::isfinite(idle_rate) || !(idle_rate > 0.0))
     throw std::invalid_argument("command_mux: ~idle_rate must be > 0 Hz");
 
-  cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+  // Stamped mode publishes only cmd_vel_stamped: the gait must never get both.
+  if (config.stamped)
+    cmd_pub_ = nh_.advertise<geometry_msgs::TwistStamped>("cmd_vel_stamped", 10);
+  else
+    cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
   active_pub_ = nh_.advertise<std_msgs::String>("mux/active", 1, true);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   for (std::size_t i = 0; i < topics_.size(); ++i)
   {
-    input_subs_.push_back(nh_.subscribe<geometry_msgs::Twist>(
-        topics_[i], 10,
-        [this, i](const geometry_msgs::Twist::ConstPtr& msg) {
-          onInput(i, msg);
-        },
-        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
-    ROS_INFO("command_mux: input %s on %s, priority %d, timeout %.2f s", inputs[i].name.c_str(),
-             input_subs_.back().getTopic().c_str(), inputs[i].priority, inputs[i].timeout);
+    if (stamped_[i])
+    {
+      input_subs_.push_back(nh_.subscribe<geometry_msgs::TwistStamped>(
+          topics_[i], 100,
+          [this, i](const geometry_msgs::TwistStamped::ConstPtr& msg) {
+            // A zero stamp (the sender did not stamp it): timed as a plain command.
+            const double now = ros::Time::now().toSec();
+            onInput(i, msg->header.stamp.isZero() ? mux_->plainTime(now) : msg->header.stamp.toSec(), msg->twist);
+          },
+          ros::VoidConstPtr(), hints));
+    }
+    else
+    {
+      input_subs_.push_back(nh_.subscribe<geometry_msgs::Twist>(
+          topics_[i], 10,
+          [this, i](const geometry_msgs::Twist::ConstPtr& msg) {
+            onInput(i, mux_->plainTime(ros::Time::now().toSec()), *msg);
+          },
+          ros::VoidConstPtr(), hints));
+    }
+    ROS_INFO("command_mux: input %s on %s (%s), priority %d, timeout %.2f s", inputs[i].name.c_str(),
+             input_subs_.back().getTopic().c_str(), stamped_[i] ? "TwistStamped, timed by its stamp" : "Twist",
+             inputs[i].priority, inputs[i].timeout);
   }
+  ROS_INFO("command_mux: output %s%s", cmd_pub_.getTopic().c_str(),
+           config.stamped ? " (TwistStamped: the selected command's time)" : "");
   estop_sub_ = nh_.subscribe("estop", 1, &CommandMuxRos::onEstop, this);
   timer_ = nh_.createTimer(ros::Duration(1.0 / idle_rate), &CommandMuxRos::onTimer, this);
   updater_.setHardwareID("none");
@@ -79,18 +117,28 @@ CommandMuxRos::CommandMuxRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
     updater_.update();
   });
   std::lock_guard<std::mutex> lock(mutex_);
-  update(true);  // zero and "none" at start
+  const double now = ros::Time::now().toSec();
+  update(now, now, true);  // zero and "none" at start
 }
 
-void CommandMuxRos::update(bool publish_selected)
+void CommandMuxRos::update(double t, double now, bool publish_selected)
 {
-  const MuxSelection s = mux_->select(ros::Time::now().toSec());
+  const MuxSelection s = mux_->select(t);
   if (publish_selected || s.index < 0)
   {
-    out_.linear.x = s.command.vx;
-    out_.linear.y = s.command.vy;
-    out_.angular.z = s.command.wz;
-    cmd_pub_.publish(out_);
+    out_.twist.linear.x = s.command.vx;
+    out_.twist.linear.y = s.command.vy;
+    out_.twist.angular.z = s.command.wz;
+    if (mux_->config().stamped)
+    {
+      out_.header.stamp.fromSec(std::max(0.0, mux_->outputStamp(s, now)));
+      out_.header.frame_id = "base_link";
+      cmd_pub_.publish(out_);
+    }
+    else
+    {
+      cmd_pub_.publish(out_.twist);
+    }
   }
   if (s.name() != active_)
   {
@@ -103,18 +151,21 @@ void CommandMuxRos::update(bool publish_selected)
   }
 }
 
-void CommandMuxRos::onInput(std::size_t index, const geometry_msgs::Twist::ConstPtr& msg)
+void CommandMuxRos::onInput(std::size_t index, double t, const geometry_msgs::Twist& msg)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!mux_->set(index, ros::Time::now().toSec(), Command{msg->linear.x, msg->linear.y, msg->angular.z}))
+  const double now = ros::Time::now().toSec();
+  if (!mux_->set(index, t, Command{msg.linear.x, msg.linear.y, msg.angular.z}, now))
   {
-    ROS_WARN_THROTTLE(1.0, "command_mux: non-finite command on %s ignored", topics_[index].c_str());
+    ROS_WARN_THROTTLE(1.0, "command_mux: command on %s ignored (non-finite, or timed %.3f s, more than max_lead after now)",
+                      topics_[index].c_str(), t - now);
     return;
   }
-  // Publish at the rate of the winning input; a losing input changes nothing.
-  const MuxSelection s = mux_->select(ros::Time::now().toSec());
+  // Publish at the rate of the winning input, selected at the command's own time (its stamp when stamped: the
+  // selection does not depend on when the message arrived); a losing input changes nothing.
+  const MuxSelection s = mux_->select(t);
   if (s.index == static_cast<int>(index))
-    update(true);
+    update(t, now, true);
 }
 
 void CommandMuxRos::onEstop(const std_msgs::Bool::ConstPtr& msg)
@@ -123,13 +174,15 @@ void CommandMuxRos::onEstop(const std_msgs::Bool::ConstPtr& msg)
   if (msg->data != mux_->estop())
     ROS_WARN("command_mux: /estop %s", msg->data ? "ON: zero command" : "released");
   mux_->setEstop(msg->data);
-  update(true);
+  const double now = ros::Time::now().toSec();
+  update(now, now, true);
 }
 
 void CommandMuxRos::onTimer(const ros::TimerEvent& /*event*/)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  update(false);  // zero while no input is active or the e-stop is on; notices timeouts
+  const double now = ros::Time::now().toSec();
+  update(now, now, false);  // zero while no input is active or the e-stop is on; notices timeouts
 }
 
 void CommandMuxRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
@@ -143,10 +196,13 @@ void CommandMuxRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("estop", mux_->estop());
   stat.add("switches", switches_);
   stat.add("rejected commands", mux_->rejected());
+  stat.add("clock resets", mux_->clockResets());
+  stat.add("stamped", mux_->config().stamped);
   for (std::size_t i = 0; i < topics_.size(); ++i)
   {
     const MuxInput& in = mux_->inputs()[i];
-    stat.addf("input " + in.name, "%s, priority %d, timeout %.2f s", topics_[i].c_str(), in.priority, in.timeout);
+    stat.addf("input " + in.name, "%s (%s), priority %d, timeout %.2f s", topics_[i].c_str(),
+              stamped_[i] ? "stamped" : "plain", in.priority, in.timeout);
   }
 }
 }  // namespace quadruped_assist

@@ -1,9 +1,12 @@
-// ROS wrapper of CommandMux: geometry_msgs/Twist inputs (list from ~inputs), /estop in; /cmd_vel and
-// mux/active (latched, on change) out; diagnostics. The one class behind command_mux and its nodelet.
+// ROS wrapper of CommandMux: inputs (list from ~inputs: geometry_msgs/Twist, or TwistStamped on an input's
+// stamped_topic in stamped mode), /estop in; /cmd_vel (Twist) or, with ~stamped, cmd_vel_stamped
+// (TwistStamped), and mux/active (latched, on change) out; diagnostics. The one class behind command_mux
+// and its nodelet.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
+#include <geometry_msgs/TwistStamped.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/String.h>
@@ -23,23 +26,25 @@ public:
   CommandMuxRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std::string& name);
 
 private:
-  void onInput(std::size_t index, const geometry_msgs::Twist::ConstPtr& msg);
+  // A command of input `index` timed t [s] (its stamp, or CommandMux::plainTime of its arrival).
+  void onInput(std::size_t index, double t, const geometry_msgs::Twist& twist);
   void onEstop(const std_msgs::Bool::ConstPtr& msg);
   void onTimer(const ros::TimerEvent& event);
-  // Selects at now; publishes /cmd_vel if `always` or nothing is selected, and mux/active on change.
-  void update(bool publish_selected);
+  // Selects at t; publishes the output if `publish_selected` or nothing is selected, mux/active on change.
+  void update(double t, double now, bool publish_selected);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;
   std::mutex mutex_;
   std::unique_ptr<CommandMux> mux_;
-  std::vector<std::string> topics_;
+  std::vector<std::string> topics_;  // the subscribed topic of each input
+  std::vector<bool> stamped_;        // input subscribed as TwistStamped (stamped mode and a stamped_topic)
   std::vector<ros::Subscriber> input_subs_;
   ros::Subscriber estop_sub_;
-  ros::Publisher cmd_pub_, active_pub_;
+  ros::Publisher cmd_pub_, active_pub_;  // cmd_pub_: cmd_vel (Twist) or cmd_vel_stamped (TwistStamped)
   ros::Timer timer_, diag_timer_;
   std::string active_;
-  geometry_msgs::Twist out_;
+  geometry_msgs::TwistStamped out_;
   std::uint64_t switches_ = 0;
   diagnostic_updater::Updater updater_;
 };

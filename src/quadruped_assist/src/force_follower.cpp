@@ -105,6 +105,7 @@ void validate(const FollowerConfig& c)
   requirePositive(c.turn_timeout, "turn/timeout");
   requireNonNegative(c.max_yaw_rate, "max_yaw_rate");
   requirePositive(c.clock_jump_back, "clock_jump_back");
+  requireNonNegative(c.command_delay, "command_delay");
 }
 
 ForceFollower::ForceFollower(const FollowerConfig& config)
@@ -176,10 +177,20 @@ SampleResult ForceFollower::addForce(double t, const Wrench& w, bool saturated)
       ++counters_.out_of_order;
       return SampleResult::kOutOfOrder;
     }
-    // The clock went back (simulator reset, bag loop): start over as after a timeout.
+    // The clock went back (simulator reset, bag loop): a new run. Start over as freshly constructed, so
+    // that nothing of the old timeline (admittance velocity, filter states, sample-period estimate, turn
+    // input, latches) survives and the new run does not depend on the old one. Kept: the counters, the
+    // button and e-stop inputs (their topics are latched/level, not timed) and the gait period.
+    const FollowerCounters counters = counters_;
+    const bool button = button_, estop = estop_;
+    const double period = gait_period_;
+    *this = ForceFollower(config_);
+    counters_ = counters;
     ++counters_.clock_resets;
-    have_sample_ = false;
-    rearm_ = true;
+    button_ = button;
+    estop_ = estop;
+    gait_period_ = period;
+    retune();
     rearm_reason_ = "clock jumped back";
   }
   const double dt = have_sample_ ? t - t_last_ : 0.0;

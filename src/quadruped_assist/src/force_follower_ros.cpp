@@ -59,6 +59,7 @@ std::vector<std::string> knownFollowerParams()
                                     "min_timeout",
                                     "gait_period",
                                     "clock_jump_back",
+                                    "command_delay",
                                     "timer_rate",
                                     "hold_zero",
                                     "max_yaw_rate",
@@ -98,6 +99,7 @@ FollowerConfig loadFollowerConfig(const ros::NodeHandle& pnh)
   optional(pnh, "turn/timeout", c.turn_timeout);
   optional(pnh, "max_yaw_rate", c.max_yaw_rate);
   optional(pnh, "clock_jump_back", c.clock_jump_back);
+  optional(pnh, "command_delay", c.command_delay);
   validate(c);
   return c;
 }
@@ -116,6 +118,7 @@ ForceFollowerRos::ForceFollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, cons
   }
   quadruped_common::warnUnknownParams(pnh_, knownFollowerParams());
   follower_ = std::make_unique<ForceFollower>(config);
+  command_delay_ = ros::Duration(config.command_delay);
   frame_ = param<std::string>(pnh_, "frame", "loadcell_link");
   hold_zero_ = param(pnh_, "hold_zero", hold_zero_);
   const double timer_rate = param(pnh_, "timer_rate", 50.0);
@@ -253,6 +256,7 @@ void ForceFollowerRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& sta
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
                  std::string(followerStateName(s)) + ": " + follower_->reason());
   stat.add("mode", followerModeName(follower_->config().mode));
+  stat.add("command delay [s]", follower_->config().command_delay);
   stat.add("state", followerStateName(s));
   stat.add("latched", follower_->latched());
   stat.add("reason", follower_->reason());

@@ -403,3 +403,56 @@ TEST(ForceFollower, RejectsBadConfig)
   EXPECT_THROW(ForceFollower{c}, std::invalid_argument);
   EXPECT_THROW(quadruped_assist::followerModeFromString("impedance"), std::invalid_argument);
 }
+
+TEST(ForceFollower, ClockResetStartsOverAsFresh)
+{
+  // After a clock reset the follower must behave exactly as a freshly started one (bit for bit): a
+  // simulator trial restarted by /sim/reset must not depend on what ran before it.
+  FollowerConfig c;
+  c.mode = FollowerMode::kPlanar;
+  Rig old(c);
+  old.push(0.0, 2);
+  old.feed(Wrench{15.0, 3.0, 0.5}, 200);  // moving: admittance states, filters, turn input all non-zero
+  old.f.setTurn(old.t, 0.3);
+  for (int k = 0; k < 40; ++k)  // irregular sample intervals move the running sample-period estimate
+  {
+    old.t += (k % 2) ? 0.010 : 0.016;
+    old.f.addForce(old.t, Wrench{12.0, -2.0, 0.3}, false);
+  }
+  old.feed(Wrench{60.0, 0.0, 0.0}, 1);  // overload: latched fault
+  ASSERT_EQ(old.f.state(), FollowerState::kFault);
+  ASSERT_NE(old.f.sampleInterval(), c.sample_period);
+  old.f.setGaitPeriod(0.6);
+  Rig fresh(c);
+  fresh.f.setGaitPeriod(0.6);
+  old.t = 0.0;  // /sim/reset
+  fresh.t = 0.0;
+  for (int phase = 0; phase < 3; ++phase)
+  {
+    const Wrench w = phase == 0 ? Wrench{0.0, 0.0, 0.0} : Wrench{10.0 + phase, 2.0, 0.4};
+    for (int k = 0; k < 80; ++k)
+    {
+      const Command a = old.feed(w, 1), b = fresh.feed(w, 1);
+      ASSERT_EQ(a.vx, b.vx) << "phase " << phase << " sample " << k;
+      ASSERT_EQ(a.vy, b.vy);
+      ASSERT_EQ(a.wz, b.wz);
+      ASSERT_EQ(old.f.state(), fresh.f.state());
+    }
+  }
+  EXPECT_GT(fresh.feed(Wrench{12.0, 0.0, 0.0}, 1).vx, 0.0);  // the comparison covered motion
+  EXPECT_EQ(old.f.counters().clock_resets, 1u);
+  EXPECT_EQ(old.f.sampleInterval(), fresh.f.sampleInterval());
+}
+
+TEST(ForceFollower, RejectsBadCommandDelay)
+{
+  FollowerConfig c;
+  c.command_delay = 0.02;
+  EXPECT_NO_THROW(ForceFollower{c});
+  c.command_delay = -0.001;
+  EXPECT_THROW(ForceFollower{c}, std::invalid_argument);
+  c.command_delay = std::nan("");
+  EXPECT_THROW(ForceFollower{c}, std::invalid_argument);
+  c.command_delay = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(ForceFollower{c}, std::invalid_argument);
+}

@@ -26,6 +26,8 @@ class ForceFollowerNodeTest(unittest.TestCase):
         cls.lock = threading.Lock()
         cls.t = 1000.0  # sim time [s], advanced only by this test
         cls.cmds = []  # TwistStamped
+        # The stamped command carries the force stamp + command_delay (force_follower_nodelet.test: 0.02 s).
+        cls.delay = rospy.get_param("force_follower/command_delay", 0.0)
         cls.plain = 0
         cls.diag = []
         cls.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
@@ -84,11 +86,15 @@ class ForceFollowerNodeTest(unittest.TestCase):
         time.sleep(0.2)  # let the last replies arrive
         return self.t
 
+    def effect_of(self, m):
+        """The time a command was computed for: its stamp less the follower's command_delay."""
+        return m.header.stamp.to_sec() - self.delay
+
     def last_for(self, stamp):
         """The command answering the sample stamped `stamp`."""
         with self.lock:
             for m in reversed(self.cmds):
-                if abs(m.header.stamp.to_sec() - stamp) < 1e-6:
+                if abs(self.effect_of(m) - stamp) < 1e-6:
                     return m
         self.fail("no command stamped %.4f" % stamp)
 
@@ -115,9 +121,9 @@ class ForceFollowerNodeTest(unittest.TestCase):
         self.advance(0.6)
         time.sleep(0.2)
         with self.lock:
-            after = [m for m in self.cmds if m.header.stamp.to_sec() > t_last + 1e-6]
+            after = [m for m in self.cmds if self.effect_of(m) > t_last + 1e-6]
         self.assertTrue(after, "no command published after the force stopped")
-        late = [m for m in after if m.header.stamp.to_sec() >= t_last + 0.25 - 1e-6]
+        late = [m for m in after if self.effect_of(m) >= t_last + 0.25 - 1e-6]
         self.assertTrue(late)
         self.assertTrue(all(m.twist.linear.x == 0.0 for m in late), [m.twist.linear.x for m in late][:5])
         self.assertLessEqual(late[0].header.stamp.to_sec(), t_last + 0.25 + 0.025)

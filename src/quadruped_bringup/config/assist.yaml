@@ -15,7 +15,13 @@ force_follower:
   timeout_periods: 3.0      # ... reaching zero at max(min_timeout, timeout_periods * sample_period),
   min_timeout: 0.25         # [s] ... then zero, latched until the force is inside the dead-band
   gait_period: 0.5          # [s] T used by the sway filter until /gait/state reports its period [Table 1]
-  clock_jump_back: 1.0      # [s] a sample stamped this much before the previous one = clock reset (sim)
+  clock_jump_back: 1.0      # [s] a sample stamped this much before the previous one = clock reset (sim):
+                            #     the follower starts over as freshly started (counted: "clock resets")
+  command_delay: 0.0        # [s] assist/cmd_vel_stamped carries stamp = force stamp + command_delay, the
+                            #     time the gait applies it (a late one at its next cycle). 0 on the robot
+                            #     (apply at once); sim.launch assist:=true sets 0.02 (6 control periods
+                            #     at 300 Hz, under the 12.5 ms sample period + margin) so that in lockstep
+                            #     every command arrives before its cycle: reproducible runs
   timer_rate: 50.0          # [Hz] timer publishing the ramp and zeros while the force is stale or gone
   hold_zero: 0.5            # [s] zeros keep coming this long after the timeout, then the follower is
                             #     silent and the mux hands over to a lower-priority input
@@ -63,10 +69,23 @@ force_follower:
     timeout: 0.5            # [s] an older turn input counts as zero
 
 command_mux:
-  idle_rate: 10.0           # [Hz] /cmd_vel zero at this rate while no input is active or /estop is on
-  # Inputs (geometry_msgs/Twist): the highest priority whose newest message is at most `timeout` old
-  # wins; priorities must differ. teleop over follower over demo.
+  idle_rate: 10.0           # [Hz] a zero command at this rate while no input is active or /estop is on
+  # stamped: false (robot): inputs are timed on arrival (ROS time), output geometry_msgs/Twist on /cmd_vel.
+  # stamped: true (sim.launch assist:=true with lockstep): an input with a stamped_topic is subscribed there
+  #   (TwistStamped, timed by its stamp = the time it takes effect); the others (plain Twist, e.g. teleop
+  #   from the keyboard) are timed now + twist_delay; the output is TwistStamped on cmd_vel_stamped
+  #   carrying the selected command's time (the e-stop zero: now; the idle zero: now + twist_delay) and
+  #   nothing goes on /cmd_vel, so the gait applies every command at a defined cycle.
+  stamped: false
+  twist_delay: 0.02         # [s] stamped mode: timing of plain inputs and idle zeros after now (as the
+                            #     follower's command_delay: they arrive before their cycle)
+  max_lead: 0.5             # [s] stamped mode: a command timed further after now is rejected; the clock
+                            #     going back by more than this is a reset (no old selection survives).
+                            #     >= twist_delay; generous for a mux whose /clock lags the stamps
+  # Inputs: the highest priority whose newest command is at most `timeout` old wins; priorities must
+  # differ. teleop over follower over demo. stamped_topic: used instead of topic in stamped mode.
   inputs:
     - {name: teleop, topic: teleop/cmd_vel, priority: 100, timeout: 0.5}   # keyboard/joystick
-    - {name: follower, topic: assist/cmd_vel, priority: 50, timeout: 0.3}  # force_follower (80 or 10 Hz)
+    - {name: follower, topic: assist/cmd_vel, stamped_topic: assist/cmd_vel_stamped, priority: 50,
+       timeout: 0.3}                                                        # force_follower (80 or 10 Hz)
     - {name: demo, topic: demo/cmd_vel, priority: 10, timeout: 0.5}        # scripted demo (20 Hz)

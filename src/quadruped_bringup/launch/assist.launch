@@ -1,13 +1,16 @@
 <launch>
-  <!-- Force following: force_follower (load-cell force -> assist/cmd_vel) and command_mux (teleop over
-       follower over demo, under /estop -> /cmd_vel), parameters from config/assist.yaml (its sections
-       force_follower and command_mux are the nodes' private namespaces).
+  <!-- Force following: force_follower (load-cell force -> assist/cmd_vel, assist/cmd_vel_stamped) and
+       command_mux (teleop over follower over demo, under /estop -> /cmd_vel; or, stamped, -> cmd_vel_stamped),
+       parameters from config/assist.yaml (its sections force_follower and command_mux are the nodes' private
+       namespaces), then the optional overrides.
        On the robot (robot.launch includes this) bridge:=true also starts the load cell bridge; in the
        simulator (sim.launch assist:=true) bridge:=false: sim_node publishes /loadcell/force itself.
 
        bridge:=true includes launch/loadcell.launch (port, open_grace and manager passed on). -->
   <arg name="bridge" default="true" doc="start loadcell_bridge (launch/loadcell.launch) for the real load cell"/>
   <arg name="config" default="$(find quadruped_bringup)/config/assist.yaml" doc="follower and mux parameters"/>
+  <arg name="overrides" default=""
+       doc="optional YAML loaded over config (sim.launch in lockstep: config/assist_lockstep.yaml, stamped chain)"/>
   <arg name="mode" default="admittance" doc="force_follower mode: proportional (eq. 12), admittance, planar"/>
   <arg name="require_button" default="true" doc="motion only while /loadcell/button is held (false in sim)"/>
   <arg name="loadcell_port" default="" doc="serial device of the Nano; empty: the port in loadcell.yaml"/>
@@ -22,6 +25,7 @@
     <arg name="manager" value="$(arg manager)"/>
   </include>
   <rosparam command="load" file="$(arg config)"/>
+  <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
   <node name="force_follower" pkg="quadruped_assist" type="force_follower" output="screen" if="$(arg follower)">
     <param name="mode" value="$(arg mode)"/>
     <param name="require_button" value="$(arg require_button)"/>

@@ -82,8 +82,12 @@
     </include>
     <node name="demo_walk" pkg="quadruped_gait" type="demo_walk.py" output="screen" if="$(arg demo)"/>
   </group>
+  <!-- In lockstep the force chain is stamped (config/assist_lockstep.yaml): the follower stamps each command
+       at its force sample + command_delay, the mux forwards that stamp on cmd_vel_stamped (not /cmd_vel), and
+       the gait applies it at that cycle: the cycle a command takes effect no longer depends on scheduling. -->
   <include file="$(find quadruped_bringup)/launch/assist.launch" if="$(arg assist)">
     <arg name="bridge" value="false"/>
+    <arg name="overrides" value="$(eval find('quadruped_bringup') + '/config/assist_lockstep.yaml' if lockstep else '')"/>
     <arg name="require_button" value="false"/>
   </include>
   <node name="rviz" pkg="rviz" type="rviz" args="-d $(find quadruped_description)/rviz/quadruped.rviz" if="$(arg rviz)"

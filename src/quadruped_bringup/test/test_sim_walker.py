@@ -2,8 +2,17 @@
 """Simulator trial of force following: the walker human model walks its own path (straight or an arc)
 with a speed profile and holds the handle through a spring-damper and a rotational grip; the robot
 (force_follower -> command_mux -> gait) must follow it. Measured on /sim/ground_truth, /loadcell/force and
-/cmd_vel in sim time; prints the figures (speed, handle force peak/mean/RMS deviation, command ripple,
-body-speed ripple, settling times, path deviation, stop time).
+cmd_vel_stamped (the mux's output in stamped mode) in sim time; prints the figures (speed, handle force
+peak/mean/RMS deviation, command ripple, body-speed ripple, settling times, path deviation, stop time).
+
+Reproducible (README of quadruped_gait, "Identical runs"): the trial waits for the stack, then /sim/reset
+starts sim, attitude filter, gait, force_follower and command_mux over at t = 0 together (the follower and
+the mux count a clock reset); the whole force chain is in lockstep (the follower stamps its command at the
+force's stamp + command_delay, the mux forwards that stamp on cmd_vel_stamped, the gait applies it at that
+cycle), so the run runs uncapped (real_time_factor 0) and gives the same ground truth bit for bit. The
+test fails if the gait ran any cycle without its inputs (missed deadlines, cycles run without /imu/data,
+cmd_vel_stamped late: TrialDriver's fallback counters, counted from the reset) and prints a RESULT line with
+the figures and a sha256 digest of every ground-truth message from the reset to the end.
 
 Parameters (private):
   walker_speed  [m/s] the walker's speed in the measured window (as given to sim_node)
@@ -21,20 +30,33 @@ Parameters (private):
   max_stop      [s] (default 0.5)
   max_cmd_ripple, min_cmd_ripple [m/s] bounds of the std of /cmd_vel linear.x in the window (optional)
   max_force_dev, min_force_dev [N] bounds of the RMS deviation of force.x in the window (optional)
+  expect_speed  [m/s] recorded robot speed (optional): |speed - expect_speed| <= margin_speed (0.003)
 """
 import bisect
+import hashlib
 import math
 import threading
+import time
 import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import Twist, WrenchStamped
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import TwistStamped, WrenchStamped
 from nav_msgs.msg import Odometry
+from quadruped_gait.trial import TrialDriver
 from quadruped_msgs.msg import GaitState
 from std_msgs.msg import Bool, String
 
 GAIT_PERIOD = 0.5  # [s] Table 1's T: speeds are averaged over one period to remove the trot sway
+CYCLE_NS = 3300000  # control period of sim.yaml [ns]: one ground-truth message per cycle
+# Diagnostics counters that say a cycle ran without one of its inputs (then the run is not reproducible);
+# TrialDriver.FALLBACKS plus the other way a held cycle can run without its /imu/data.
+FALLBACKS = ("missed deadlines", "held cycles run without their /imu/data (wait bound passed)",
+             "held cycles run without their /imu/data (next /joint_states came)",
+             "cmd_vel_stamped late (stamp before the last cycle)")
+# Reported with the figures: the follower and the mux must have seen the reset.
+RESETS = ("clock resets", "restarts (stamp jumped back)", "rejected commands")
 
 
 def mean_std(values):
@@ -75,34 +97,50 @@ def path_points(origin, heading, arc, length, ds=0.002):
 class SimFollow(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
-        self.truth = []  # (t, x, y, yaw, body vx)
+        self.truth = []  # (t, x, y, yaw, body vx) of the current timeline
+        self.raw = []  # ground-truth messages as sent (without seq) of the current timeline
         self.forces = []  # (t, fx, fy, tz)
-        self.cmds = []  # (sim time of arrival, vx)
+        self.cmds = []  # (stamp, vx) of cmd_vel_stamped: the time each command takes effect
+        self.cmd_digest = hashlib.sha256()
         self.active = set()
         self.fallen = False
+        self.diag = {}  # "<status>: <key>" -> (value, stamp [s])
         self.start = rospy.get_param("~start_time")
         self.mode_at_start = None
-        rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=1000)
-        rospy.Subscriber("loadcell/force", WrenchStamped, self.on_force, queue_size=1000)
-        rospy.Subscriber("cmd_vel", Twist, self.on_cmd, queue_size=1000)
+        rospy.Subscriber("sim/ground_truth", rospy.AnyMsg, self.on_truth, queue_size=None, tcp_nodelay=True)
+        rospy.Subscriber("loadcell/force", WrenchStamped, self.on_force, queue_size=None)
+        rospy.Subscriber("cmd_vel_stamped", TwistStamped, self.on_cmd, queue_size=None)
         rospy.Subscriber("mux/active", String, self.on_active)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
         rospy.Subscriber("gait/state", GaitState, self.on_gait)
+        rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag, queue_size=100)
+        self.driver = TrialDriver()
 
-    def on_truth(self, msg):
+    def on_truth(self, raw):
+        b = bytes(raw._buff)
+        msg = Odometry()
+        msg.deserialize(b)
         p = msg.pose.pose.position
+        t = msg.header.stamp.to_sec()
         with self.lock:
-            self.truth.append((msg.header.stamp.to_sec(), p.x, p.y, yaw_of(msg.pose.pose.orientation),
-                               msg.twist.twist.linear.x))
+            if self.truth and t < self.truth[-1][0]:
+                self.truth, self.raw = [], []  # /sim/reset: a new timeline
+            self.truth.append((t, p.x, p.y, yaw_of(msg.pose.pose.orientation), msg.twist.twist.linear.x))
+            self.raw.append((msg.header.stamp.to_nsec(), b[4:]))
 
     def on_force(self, msg):
         w = msg.wrench
         with self.lock:
+            if self.forces and msg.header.stamp.to_sec() < self.forces[-1][0]:
+                self.forces = []
             self.forces.append((msg.header.stamp.to_sec(), w.force.x, w.force.y, w.torque.z))
 
     def on_cmd(self, msg):
+        t = msg.header.stamp.to_sec()
         with self.lock:
-            self.cmds.append((rospy.get_time(), msg.linear.x))
+            if self.cmds and t < self.cmds[-1][0] - 1.0:
+                self.cmds = []  # /sim/reset (stamps of one timeline differ in order by at most the mux's max_lead)
+            self.cmds.append((t, msg.twist.linear.x))
 
     def on_active(self, msg):
         self.active.add(msg.data)
@@ -113,6 +151,32 @@ class SimFollow(unittest.TestCase):
 
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
+
+    def on_diag(self, msg):
+        t = msg.header.stamp.to_sec()
+        with self.lock:
+            for status in msg.status:
+                for kv in status.values:
+                    if kv.key in FALLBACKS or kv.key in RESETS:
+                        self.diag[status.name + ": " + kv.key] = (kv.value, t)
+
+    def counters(self, keys):
+        with self.lock:
+            return {k: int(v) for k, (v, _) in self.diag.items() if k.split(": ", 1)[1] in keys}
+
+    def restart(self, t_end):
+        """Waits for the stack, then /sim/reset: sim, filter, gait, follower and mux start over at t = 0. Commands
+        of the old timeline still on their way when the gait restarts stay queued in it until their stamp: the
+        old timeline must first have passed the trial's end."""
+        d = self.driver
+        d.wait_for_stack()
+        d.wait_until(t_end + 1.0)
+        before = self.counters(FALLBACKS)
+        d.restart()
+        self.active = set()
+        self.fallen = False  # (the latched /sim/fallen of the reset has arrived: it precedes t = 0.1 s)
+        self.mode_at_start = None
+        return before
 
     def period_speed(self, truth, times, t):
         """Mean horizontal speed [m/s] over the gait period centred on t (path length of 0.05 s chords)."""
@@ -136,15 +200,29 @@ class SimFollow(unittest.TestCase):
         release = rospy.get_param("~release_time", -1.0)
         t0, t1 = start + settle, start + settle + duration
         t_end = t1 + (1.5 if release >= 0.0 else 0.0)
-        while not rospy.is_shutdown():
-            with self.lock:
-                if self.truth and self.truth[-1][0] >= t_end:
-                    break
-            rospy.sleep(0.1)
+        d = self.driver
+        fallbacks_before = self.restart(t_end)
+        wall0 = time.monotonic()
+        d.wait_until(t_end + 0.01)
+        wall = time.monotonic() - wall0
+        end_ns = int(round(t_end * 1e9))
+        d.wait_for(lambda: self.last_stamp() >= end_ns - CYCLE_NS, "ground truth up to t = %.3f s" % t_end)
+        # The counters as of after the end: a diagnostics message of the gait stamped after it.
+        d.wait_for(lambda: self.diag_after(t_end + 0.01), "diagnostics after t = %.3f s" % t_end)
         with self.lock:
-            truth = list(self.truth)
+            truth = [s for s in self.truth if s[0] <= t_end]
+            raw = [r for r in self.raw if r[0] <= end_ns]
             forces = list(self.forces)
             cmds = list(self.cmds)
+        digest = hashlib.sha256(b"".join(b for _, b in raw)).hexdigest()
+        cmd_digest = hashlib.sha256("".join("%d %r;" % (int(round(t * 1e9)), c) for t, c in cmds
+                                            if t <= t_end).encode()).hexdigest()
+        fallbacks = self.counters(FALLBACKS)
+        new_fallbacks = {k: v - fallbacks_before.get(k, 0) for k, v in fallbacks.items()
+                         if v != fallbacks_before.get(k, 0)}
+        resets = self.counters(RESETS)
+        # One ground-truth message per cycle from the reset on (none missed by this recorder).
+        self.assertEqual([r[0] for r in raw], [k * CYCLE_NS for k in range(len(raw))], "ground-truth cycles missing")
         times = [s[0] for s in truth]
         window = [s for s in truth if t0 <= s[0] <= t1]
         self.assertGreater(len(window), 100, "too few ground-truth samples in the window")
@@ -157,6 +235,12 @@ class SimFollow(unittest.TestCase):
         f_peak = max(math.hypot(f[1], f[2]) for f in forces if start <= f[0] <= t1)
         c_mean, c_ripple = mean_std([c for t, c in cmds if t0 <= t <= t1])
         b_mean, b_ripple = mean_std([s[4] for s in window])
+        print("RESULT %s: robot %.4f m/s (walker %.3f), force.x mean %.3f N dev %.3f N peak %.3f N, cmd vx %.5f "
+              "ripple %.5f m/s, body ripple %.5f m/s; %d ground-truth messages to t = %.2f s sha256 %s; %d commands "
+              "sha256 %s; %.1f s wall (sim %.1f s); fallbacks in the trial %s (all since start: %s); %s" % (
+                  name, v, v_walk, f_mean, f_dev, f_peak, c_mean, c_ripple, b_ripple, len(raw), t_end, digest[:16],
+                  len([c for c in cmds if c[0] <= t_end]), cmd_digest[:16], wall, t_end, new_fallbacks or "none",
+                  d.fallback_report() or "none", ", ".join("%s %d" % kv for kv in sorted(resets.items()))))
         print("%s: walker %.3f m/s, robot %.3f m/s (%+.1f %%); handle force.x mean %.2f N, RMS deviation %.2f N, "
               "peak |f| %.2f N; /cmd_vel vx %.4f m/s, ripple (std) %.4f m/s; body vx %.4f m/s, ripple (std) "
               "%.4f m/s; mux inputs %s" % (name, v_walk, v, 100.0 * (v / v_walk - 1.0), f_mean, f_dev, f_peak,
@@ -164,8 +248,16 @@ class SimFollow(unittest.TestCase):
         self.assertIn(self.mode_at_start, ("standing", "walking"),
                       "the gait was not standing when the walker started (nodes up too late?)")
         self.assertFalse(self.fallen, "the robot fell")
+        self.assertEqual(new_fallbacks, {}, "lockstep fallbacks in the trial (not reproducible): %s" % new_fallbacks)
+        for node in ("force_follower", "command_mux"):
+            self.assertTrue(any(k.startswith(node) and k.endswith("clock resets") and n >= 1 for k, n in resets.items()),
+                            "%s did not count the clock reset of /sim/reset: %s" % (node, resets))
         self.assertIn("follower", self.active)
         self.assertAlmostEqual(v, v_walk, delta=tol * v_walk)
+        expect = rospy.get_param("~expect_speed", None)
+        if expect is not None:
+            margin = rospy.get_param("~margin_speed", 0.003)
+            self.assertLessEqual(abs(v - expect), margin, "speed %.4f m/s, recorded %.4f +- %.4f" % (v, expect, margin))
         self.assertGreater(f_mean, 1.0)
         self.assertLess(f_mean, 50.0)
         self.check_bounds(c_ripple, "cmd_ripple", "m/s")
@@ -176,6 +268,15 @@ class SimFollow(unittest.TestCase):
             self.check_arc(name, truth, arc, t1)
         if release >= 0.0:
             self.check_release(name, truth, times, forces, cmds, release)
+
+    def last_stamp(self):
+        with self.lock:
+            return self.raw[-1][0] if self.raw else -1
+
+    def diag_after(self, t):
+        with self.lock:
+            stamps = [st for k, (_, st) in self.diag.items() if "cmd_vel_stamped late" in k]
+        return bool(stamps) and min(stamps) >= t
 
     def check_bounds(self, value, key, unit):
         hi = rospy.get_param("~max_" + key, None)
@@ -242,5 +343,5 @@ class SimFollow(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("test_sim_follow")
+    rospy.init_node("test_sim_walker")
     rostest.rosrun("quadruped_bringup", "sim_walker", SimFollow)

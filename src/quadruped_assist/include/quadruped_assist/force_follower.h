@@ -47,6 +47,10 @@ struct FollowerConfig
   double turn_timeout = 0.5;      // [s] a turn input older than this counts as zero
   double max_yaw_rate = 0.6;      // [rad/s] clamp of the merged yaw rate (turn input + planar yaw)
   double clock_jump_back = 1.0;   // [s] a sample this much older than the last one: clock reset
+  // [s] the stamped command (assist/cmd_vel_stamped) carries stamp = force stamp + command_delay: the
+  // time it takes effect at the gait (0: as soon as it arrives; the gait applies a late command at its next
+  // cycle). In lockstep a few control periods make every command arrive before its cycle (reproducible).
+  double command_delay = 0.0;
 };
 void validate(const FollowerConfig& c);  // throws std::invalid_argument naming the parameter
 
