@@ -114,14 +114,14 @@ CommandMuxRos::CommandMuxRos(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   updater_.setHardwareID("none");
   updater_.add("command mux", this, &CommandMuxRos::diagnose);
   diag_timer_ = nh_.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) {
-    updater_.update();
+    updater_.force_update();  // this timer sets the rate; update() would stall after a clock reset (sim)
   });
   std::lock_guard<std::mutex> lock(mutex_);
   const double now = ros::Time::now().toSec();
   update(now, now, true);  // zero and "none" at start
 }
 
-void CommandMuxRos::update(double t, double now, bool publish_selected)
+void CommandMuxRos::update(double t, double now, bool publish_selected, double stamp)
 {
   const MuxSelection s = mux_->select(t);
   if (publish_selected || s.index < 0)
@@ -131,7 +131,7 @@ void CommandMuxRos::update(double t, double now, bool publish_selected)
     out_.twist.angular.z = s.command.wz;
     if (mux_->config().stamped)
     {
-      out_.header.stamp.fromSec(std::max(0.0, mux_->outputStamp(s, now)));
+      out_.header.stamp.fromSec(std::max(0.0, std::isnan(stamp) ? mux_->outputStamp(s, now) : stamp));
       out_.header.frame_id = "base_link";
       cmd_pub_.publish(out_);
     }
@@ -157,15 +157,18 @@ void CommandMuxRos::onInput(std::size_t index, double t, const geometry_msgs::Tw
   const double now = ros::Time::now().toSec();
   if (!mux_->set(index, t, Command{msg.linear.x, msg.linear.y, msg.angular.z}, now))
   {
-    ROS_WARN_THROTTLE(1.0, "command_mux: command on %s ignored (non-finite, or timed %.3f s, more than max_lead after now)",
+    ROS_WARN_THROTTLE(1.0, "command_mux: command on %s ignored (non-finite, or timed %.3f s after now: > max_lead)",
                       topics_[index].c_str(), t - now);
     return;
   }
   // Publish at the rate of the winning input, selected at the command's own time (its stamp when stamped: the
-  // selection does not depend on when the message arrived); a losing input changes nothing.
+  // selection does not depend on when the message arrived); a losing input changes nothing. Stamped mode: every
+  // stamped command is answered at its stamp with the selection there (the e-stop's zero, another input's
+  // command), so the output stream is as dense as the follower's and gait_node's lockstep hold on the stream
+  // (~lockstep_cmd_gap) is always answered.
   const MuxSelection s = mux_->select(t);
-  if (s.index == static_cast<int>(index))
-    update(t, now, true);
+  if (s.index == static_cast<int>(index) || stamped_[index])
+    update(t, now, true, t);
 }
 
 void CommandMuxRos::onEstop(const std_msgs::Bool::ConstPtr& msg)

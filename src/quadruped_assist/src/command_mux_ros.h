@@ -11,6 +11,7 @@
 #include <std_msgs/Bool.h>
 #include <std_msgs/String.h>
 
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -30,8 +31,9 @@ private:
   void onInput(std::size_t index, double t, const geometry_msgs::Twist& twist);
   void onEstop(const std_msgs::Bool::ConstPtr& msg);
   void onTimer(const ros::TimerEvent& event);
-  // Selects at t; publishes the output if `publish_selected` or nothing is selected, mux/active on change.
-  void update(double t, double now, bool publish_selected);
+  // Selects at t; publishes the output if `publish_selected` or nothing is selected (stamped: at `stamp`, NaN:
+  // CommandMux::outputStamp), mux/active on change.
+  void update(double t, double now, bool publish_selected, double stamp = std::numeric_limits<double>::quiet_NaN());
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   ros::NodeHandle nh_, pnh_;

@@ -136,7 +136,7 @@ ForceFollowerRos::ForceFollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, cons
       diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.0, 5), "force sample rate");
   updater_.add(*rate_status_);
   diag_timer_ = nh_.createTimer(ros::Duration(0.5), [this](const ros::TimerEvent&) {
-    updater_.update();
+    updater_.force_update();  // this timer sets the rate; update() would stall after a clock reset (sim)
   });
 
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("assist/cmd_vel", 10);
@@ -160,7 +160,8 @@ void ForceFollowerRos::publish(const ros::Time& stamp, const Command& c)
   twist_.linear.x = c.vx;
   twist_.linear.y = c.vy;
   twist_.angular.z = c.wz;
-  twist_stamped_.header.stamp = stamp;
+  // The stamped command takes effect command_delay after its force sample (FollowerConfig::command_delay).
+  twist_stamped_.header.stamp = stamp + command_delay_;
   twist_stamped_.header.frame_id = "base_link";
   twist_stamped_.twist = twist_;
   cmd_pub_.publish(twist_);

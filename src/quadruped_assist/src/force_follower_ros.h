@@ -1,6 +1,7 @@
 // ROS wrapper of ForceFollower: /loadcell/force (+ button, saturation), /gait/state, /assist/turn and
 // /estop in; assist/cmd_vel and assist/cmd_vel_stamped (stamp: the force's + command_delay) (on every force
-// sample, and from a timer while the force is stale or missing) out; ~reset; diagnostics. The one class behind force_follower and its nodelet.
+// sample, and from a timer while the force is stale or missing) out; ~reset; diagnostics. The one class
+// behind force_follower and its nodelet.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -49,7 +50,7 @@ private:
   std::string frame_;
   double hold_zero_ = 0.5;
   ros::Duration command_delay_;  // FollowerConfig::command_delay
-  bool saturated_ = false;  // newest /loadcell/saturated (false while that topic is absent)
+  bool saturated_ = false;       // newest /loadcell/saturated (false while that topic is absent)
   ros::Time last_stamp_;
   Command last_command_;
   std::uint64_t wrong_frame_ = 0;

@@ -126,7 +126,7 @@ class ForceFollowerNodeTest(unittest.TestCase):
         late = [m for m in after if self.effect_of(m) >= t_last + 0.25 - 1e-6]
         self.assertTrue(late)
         self.assertTrue(all(m.twist.linear.x == 0.0 for m in late), [m.twist.linear.x for m in late][:5])
-        self.assertLessEqual(late[0].header.stamp.to_sec(), t_last + 0.25 + 0.025)
+        self.assertLessEqual(self.effect_of(late[0]), t_last + 0.25 + 0.025)
         ramp = [m.twist.linear.x for m in after]
         self.assertTrue(all(b <= a + 1e-12 for a, b in zip(ramp, ramp[1:])), ramp)
         self.assertLessEqual(ramp[0], vx + 1e-9)

@@ -55,6 +55,9 @@ lockstep: false            # true in the simulator's lockstep (sim.launch sets i
 lockstep_imu_wait: 0.4     # [s, wall clock] longest hold; then the cycle runs with the latest /imu/data (counted in
                            # diagnostics); below the simulator's lockstep_timeout (0.5 s). Trials raise both
                            # (1.5 s, 2 s): on a loaded machine 0.2 s passed once in a trial
+lockstep_cmd_gap: 0.0      # [s] lockstep: also hold a cycle (same bound) while the cmd_vel_stamped stream is at most
+                           # this far behind it (0: never). assist_lockstep.yaml sets 0.1 for the simulator's
+                           # stamped force chain (80 Hz stream): its commands then never arrive after their cycle
 lockstep_imu_lag: 0.0033    # [s] the /imu/data of a /joint_states stamped t is stamped t minus this: sim.yaml's
                            # imu/filter_delay rounded to control periods (imu/stamp_subtract_filter_delay; 0 if false)
 

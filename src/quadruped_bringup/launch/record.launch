@@ -18,7 +18,7 @@
               /cmd_vel /joint_states /gait/foot_targets /joint_commands /imu/data_raw /imu/mag /imu/data
               /loadcell/force /loadcell/button /assist/turn /estop /odom /sim/ground_truth /diagnostics
               /tf /tf_static /gait/state /gait/markers /sim/fallen
-              /assist/cmd_vel /mux/active /force_follower/state
+              /assist/cmd_vel /assist/cmd_vel_stamped /cmd_vel_stamped /mux/active /force_follower/state
               /trial/event /trial/info $(arg extra_topics)"/>
   <node name="record_metadata" pkg="quadruped_bringup" type="record_metadata" output="log">
     <param name="prefix" value="$(arg prefix)"/>

@@ -51,12 +51,13 @@ from std_msgs.msg import Bool, String
 GAIT_PERIOD = 0.5  # [s] Table 1's T: speeds are averaged over one period to remove the trot sway
 CYCLE_NS = 3300000  # control period of sim.yaml [ns]: one ground-truth message per cycle
 # Diagnostics counters that say a cycle ran without one of its inputs (then the run is not reproducible);
-# TrialDriver.FALLBACKS plus the other way a held cycle can run without its /imu/data.
+# TrialDriver.FALLBACKS plus the other ways a held cycle can run without its inputs.
 FALLBACKS = ("missed deadlines", "held cycles run without their /imu/data (wait bound passed)",
              "held cycles run without their /imu/data (next /joint_states came)",
-             "cmd_vel_stamped late (stamp before the last cycle)")
+             "cmd_vel_stamped late (stamp before the last cycle)",
+             "held cycles run without their cmd_vel_stamped (wait bound passed)")
 # Reported with the figures: the follower and the mux must have seen the reset.
-RESETS = ("clock resets", "restarts (stamp jumped back)", "rejected commands")
+RESETS = ("clock resets", "restarts (stamp jumped back)", "rejected commands", "cycles held for cmd_vel_stamped")
 
 
 def mean_std(values):
@@ -115,6 +116,7 @@ class SimFollow(unittest.TestCase):
         rospy.Subscriber("gait/state", GaitState, self.on_gait)
         rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag, queue_size=100)
         self.driver = TrialDriver()
+        self.wall_start = time.monotonic()
 
     def on_truth(self, raw):
         b = bytes(raw._buff)
@@ -154,29 +156,47 @@ class SimFollow(unittest.TestCase):
 
     def on_diag(self, msg):
         t = msg.header.stamp.to_sec()
+        now = self.driver.now()
+        if now is not None and t > now + 1.0:
+            return  # sent before /sim/reset, arriving after it
         with self.lock:
             for status in msg.status:
                 for kv in status.values:
                     if kv.key in FALLBACKS or kv.key in RESETS:
-                        self.diag[status.name + ": " + kv.key] = (kv.value, t)
+                        k = status.name + ": " + kv.key
+                        if kv.key in FALLBACKS and k in self.diag and self.diag[k][0] != kv.value:
+                            print("fallback counter %s: %s -> %s at t = %.3f s" % (k, self.diag[k][0], kv.value, t))
+                        self.diag[k] = (kv.value, t, kv.key)
 
     def counters(self, keys):
         with self.lock:
-            return {k: int(v) for k, (v, _) in self.diag.items() if k.split(": ", 1)[1] in keys}
+            return {k: int(v) for k, (v, _, key) in self.diag.items() if key in keys}
 
     def restart(self, t_end):
         """Waits for the stack, then /sim/reset: sim, filter, gait, follower and mux start over at t = 0. Commands
         of the old timeline still on their way when the gait restarts stay queued in it until their stamp: the
         old timeline must first have passed the trial's end."""
         d = self.driver
-        d.wait_for_stack()
+        # The stack is up: /clock runs, the gait listens on cmd_vel_stamped and reports a mode (any: before the
+        # reset the walker may already be pulling it).
+        d.wait_for(lambda: d.now() is not None and d.pub.get_num_connections() > 0 and d.state is not None,
+                   "/clock, gait_node on cmd_vel_stamped and /gait/state")
         d.wait_until(t_end + 1.0)
-        before = self.counters(FALLBACKS)
+        t_reset = d.now()
         d.restart()
+        with self.lock:
+            self.diag = {}  # from now on: the counters as of the new timeline
+        # Baseline: the first diagnostics of the new timeline from t = 0.5 s (the reset itself may count a
+        # fallback: the first state after it may wait for the restarted gait). From there on every cycle of the
+        # trial must have had its inputs.
+        d.wait_for(lambda: self.diag_after(0.5, (("gait_node", FALLBACKS), ("sim_node", FALLBACKS))),
+                   "the first diagnostics after /sim/reset")
+        self.baseline_t = d.now()
+        self.t_reset = (t_reset, time.monotonic() - self.wall_start)
         self.active = set()
         self.fallen = False  # (the latched /sim/fallen of the reset has arrived: it precedes t = 0.1 s)
         self.mode_at_start = None
-        return before
+        return self.counters(FALLBACKS)
 
     def period_speed(self, truth, times, t):
         """Mean horizontal speed [m/s] over the gait period centred on t (path length of 0.05 s chords)."""
@@ -237,9 +257,11 @@ class SimFollow(unittest.TestCase):
         b_mean, b_ripple = mean_std([s[4] for s in window])
         print("RESULT %s: robot %.4f m/s (walker %.3f), force.x mean %.3f N dev %.3f N peak %.3f N, cmd vx %.5f "
               "ripple %.5f m/s, body ripple %.5f m/s; %d ground-truth messages to t = %.2f s sha256 %s; %d commands "
-              "sha256 %s; %.1f s wall (sim %.1f s); fallbacks in the trial %s (all since start: %s); %s" % (
+              "sha256 %s; %.1f s wall (sim %.1f s; reset at sim %.2f s, %.1f s wall after the test started); fallbacks "
+              "in the trial (from t = %.2f s) %s (all since start: %s); %s" % (
                   name, v, v_walk, f_mean, f_dev, f_peak, c_mean, c_ripple, b_ripple, len(raw), t_end, digest[:16],
-                  len([c for c in cmds if c[0] <= t_end]), cmd_digest[:16], wall, t_end, new_fallbacks or "none",
+                  len([c for c in cmds if c[0] <= t_end]), cmd_digest[:16], wall, t_end, self.t_reset[0],
+                  self.t_reset[1], self.baseline_t, new_fallbacks or "none",
                   d.fallback_report() or "none", ", ".join("%s %d" % kv for kv in sorted(resets.items()))))
         print("%s: walker %.3f m/s, robot %.3f m/s (%+.1f %%); handle force.x mean %.2f N, RMS deviation %.2f N, "
               "peak |f| %.2f N; /cmd_vel vx %.4f m/s, ripple (std) %.4f m/s; body vx %.4f m/s, ripple (std) "
@@ -273,10 +295,13 @@ class SimFollow(unittest.TestCase):
         with self.lock:
             return self.raw[-1][0] if self.raw else -1
 
-    def diag_after(self, t):
+    def diag_after(self, t, nodes=(("gait_node", FALLBACKS), ("sim_node", FALLBACKS), ("force_follower", RESETS),
+                                   ("command_mux", RESETS))):
+        """Diagnostics of the given nodes (the keys they must carry) stamped at or after t have arrived."""
         with self.lock:
-            stamps = [st for k, (_, st) in self.diag.items() if "cmd_vel_stamped late" in k]
-        return bool(stamps) and min(stamps) >= t
+            items = list(self.diag.items())
+        return all(any(k.startswith(node) and st >= t for k, (_, st, key) in items if key in keys)
+                   for node, keys in nodes)
 
     def check_bounds(self, value, key, unit):
         hi = rospy.get_param("~max_" + key, None)

@@ -3,6 +3,7 @@
 #include <quadruped_common/ros_params.h>
 #include <quadruped_common/validate.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -178,6 +179,11 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   {
     throw std::runtime_error("parameter ~lockstep_imu_wait must be > 0 [s]");
   }
+  pnh_.param("lockstep_cmd_gap", lockstep_cmd_gap_, lockstep_cmd_gap_);
+  if (!std::isfinite(lockstep_cmd_gap_) || lockstep_cmd_gap_ < 0.0)
+  {
+    throw std::runtime_error("parameter ~lockstep_cmd_gap must be >= 0 [s]");
+  }
   const double imu_lag = required<double>(pnh_, "lockstep_imu_lag");
   if (!std::isfinite(imu_lag) || imu_lag < 0.0)
   {
@@ -271,6 +277,13 @@ void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
   bool have = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (pending_ && stamp < pending_->stamp)
+    {
+      // Time jumped back (simulator reset) while a cycle was held: it belongs to the old timeline, which the
+      // restart drops (as its scheduled commands); running it now would count a fallback that is none.
+      imu_wait_timer_.stop();
+      pending_.reset();
+    }
     if (pending_)
     {
       // The next state came before the held one's /imu/data (the simulator gave up waiting): finish it first.
@@ -280,10 +293,13 @@ void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
       ++imu_wait_preempted_;
       have_held = runCycle(*p.msg, p.stamp, held);
     }
-    if (lockstep_ && imuLive(stamp) && !imuAnswers(stamp))
+    const bool wait_imu = lockstep_ && imuPending(stamp);
+    const bool wait_cmd = lockstep_ && cmdPending(stamp);
+    if (wait_imu || wait_cmd)
     {
       pending_ = PendingCycle{msg, stamp};
-      ++imu_waits_;
+      imu_waits_ += wait_imu ? 1 : 0;
+      cmd_waits_ += wait_cmd ? 1 : 0;
       imu_wait_timer_.stop();
       imu_wait_timer_.start();
     }
@@ -338,7 +354,15 @@ void GaitRos::finishCycle(const CycleMessages& messages)
 {
   publish(messages);
   rate_->tick();
-  diagnostics_.update();
+  // Once a second of ROS time; Updater::update() alone would stay silent after a /sim/reset took the time back
+  // until it passed its last report again (a restarted trial would see no counters).
+  const ros::Time now = ros::Time::now();
+  std::lock_guard<std::mutex> lock(diag_mutex_);  // nodelet managers may finish cycles on two threads
+  if (now < last_diag_ || now >= last_diag_ + ros::Duration(1.0))
+  {
+    last_diag_ = now;
+    diagnostics_.force_update();
+  }
 }
 
 bool GaitRos::imuLive(const ros::Time& stamp) const
@@ -346,6 +370,21 @@ bool GaitRos::imuLive(const ros::Time& stamp) const
   // The attitude filter answers every /imu/data_raw once initialised; before that (and after a reset, when
   // the last sample is from the old timeline) there is nothing to wait for.
   return have_imu_stamp_ && std::abs((stamp - last_imu_stamp_).toSec()) <= gait_->params().imu_timeout;
+}
+
+bool GaitRos::imuPending(const ros::Time& stamp) const
+{
+  return imuLive(stamp) && !imuAnswers(stamp);
+}
+
+bool GaitRos::cmdPending(const ros::Time& stamp) const
+{
+  if (lockstep_cmd_gap_ <= 0.0 || !have_cmd_stamp_)
+  {
+    return false;
+  }
+  const double behind = stamp.toSec() - newest_cmd_stamp_;
+  return behind > 0.0 && behind <= lockstep_cmd_gap_;
 }
 
 bool GaitRos::imuAnswers(const ros::Time& stamp) const
@@ -365,6 +404,7 @@ void GaitRos::restart(const ros::Time& stamp)
   });
   gait_->setWalkingEnabled(walking_requested_ && !estop_);  // the e-stop outlives a restart
   schedule_.clear();
+  have_cmd_stamp_ = false;  // the stream of the old timeline is no reference for the new one
   last_marker_ = ros::Time();
   ++restarts_;
   ROS_WARN("gait: /joint_states stamp jumped back from %.4f to %.4f s: gait restarted", last_t_, stamp.toSec());
@@ -566,7 +606,7 @@ void GaitRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
     // Even a rejected sample is the answer a held cycle waits for.
     last_imu_stamp_ = ros::Time(t);
     have_imu_stamp_ = true;
-    if (pending_ && imuAnswers(pending_->stamp))
+    if (pending_ && imuAnswers(pending_->stamp) && !cmdPending(pending_->stamp))
     {
       imu_wait_timer_.stop();
       const PendingCycle p = *pending_;
@@ -592,9 +632,18 @@ void GaitRos::imuWaitTimeout(const ros::WallTimerEvent& /*event*/)
     }
     const PendingCycle p = *pending_;
     pending_.reset();
-    ++imu_wait_timeouts_;
-    ROS_WARN_THROTTLE(5.0, "gait: no /imu/data stamped %.4f within %.3f s (wall): cycle run with the latest sample",
-                      p.stamp.toSec(), lockstep_imu_wait_);
+    if (cmdPending(p.stamp))
+    {
+      ++cmd_wait_timeouts_;
+      ROS_WARN_THROTTLE(5.0, "gait: cmd_vel_stamped did not reach %.4f within %.3f s (wall): cycle run without it",
+                        p.stamp.toSec(), lockstep_imu_wait_);
+    }
+    if (imuPending(p.stamp))
+    {
+      ++imu_wait_timeouts_;
+      ROS_WARN_THROTTLE(5.0, "gait: no /imu/data stamped %.4f within %.3f s (wall): cycle run with the latest sample",
+                        p.stamp.toSec(), lockstep_imu_wait_);
+    }
     have = runCycle(*p.msg, p.stamp, messages);
   }
   if (have)
@@ -605,21 +654,47 @@ void GaitRos::imuWaitTimeout(const ros::WallTimerEvent& /*event*/)
 
 void GaitRos::cmdVelStampedCallback(const geometry_msgs::TwistStamped::ConstPtr& msg)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  StampedCommand c;
-  c.stamp = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
-  c.vx = msg->twist.linear.x;
-  c.vy = msg->twist.linear.y;
-  c.wz = msg->twist.angular.z;
-  const std::size_t late = schedule_.late();
-  if (!schedule_.add(c, have_cycle_ ? last_t_ : -std::numeric_limits<double>::infinity()))
+  CycleMessages messages;
+  bool have = false;
   {
-    ROS_WARN_THROTTLE(1.0, "gait: rejected a non-finite cmd_vel_stamped");
+    std::lock_guard<std::mutex> lock(mutex_);
+    StampedCommand c;
+    c.stamp = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
+    c.vx = msg->twist.linear.x;
+    c.vy = msg->twist.linear.y;
+    c.wz = msg->twist.angular.z;
+    const std::size_t late = schedule_.late();
+    if (!schedule_.add(c, have_cycle_ ? last_t_ : -std::numeric_limits<double>::infinity()))
+    {
+      ROS_WARN_THROTTLE(1.0, "gait: rejected a non-finite cmd_vel_stamped");
+      return;
+    }
+    if (schedule_.late() != late)
+    {
+      ROS_WARN_THROTTLE(1.0,
+                        "gait: cmd_vel_stamped stamped %.4f arrived after the cycle %.4f: applied at the next cycle",
+                        c.stamp, last_t_);
+    }
+    // A stream command is at most its sender's delay ahead of the cycles; one far ahead (of the old timeline,
+    // delivered after a restart) is no progress of the stream.
+    constexpr double kMaxStreamLead = 1.0;  // [s]
+    if (!have_cycle_ || c.stamp <= last_t_ + kMaxStreamLead)
+    {
+      newest_cmd_stamp_ = have_cmd_stamp_ ? std::max(newest_cmd_stamp_, c.stamp) : c.stamp;
+      have_cmd_stamp_ = true;
+    }
+    // A cycle held for the command stream runs once the stream has reached it (and its /imu/data is in).
+    if (pending_ && !cmdPending(pending_->stamp) && !imuPending(pending_->stamp))
+    {
+      imu_wait_timer_.stop();
+      const PendingCycle p = *pending_;
+      pending_.reset();
+      have = runCycle(*p.msg, p.stamp, messages);
+    }
   }
-  else if (schedule_.late() != late)
+  if (have)
   {
-    ROS_WARN_THROTTLE(1.0, "gait: cmd_vel_stamped stamped %.4f arrived after the cycle %.4f: applied at the next cycle",
-                      c.stamp, last_t_);
+    finishCycle(messages);
   }
 }
 
@@ -669,6 +744,8 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("held cycles run without their /imu/data (next /joint_states came)", imu_wait_preempted_);
   stat.add("cmd_vel_stamped received", schedule_.received());
   stat.add("cmd_vel_stamped late (stamp before the last cycle)", schedule_.late());
+  stat.add("cycles held for cmd_vel_stamped", cmd_waits_);
+  stat.add("held cycles run without their cmd_vel_stamped (wait bound passed)", cmd_wait_timeouts_);
   stat.add("cmd_vel_stamped rejected", schedule_.rejected());
   stat.add("cmd_vel_stamped pending", schedule_.pending());
   stat.add("restarts (stamp jumped back)", restarts_);

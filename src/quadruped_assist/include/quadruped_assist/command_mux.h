@@ -42,8 +42,8 @@ void validate(const MuxConfig& config);  // throws std::invalid_argument naming 
 
 struct MuxSelection
 {
-  int index = -1;     // selected input, -1: none (or e-stop)
-  Command command;    // zero unless an input is selected
+  int index = -1;      // selected input, -1: none (or e-stop)
+  Command command;     // zero unless an input is selected
   double stamp = 0.0;  // [s] time of the selected input's newest command (0 if none)
   bool estop = false;
   const std::string& name() const

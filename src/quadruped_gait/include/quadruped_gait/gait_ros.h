@@ -61,6 +61,10 @@ private:
   void imuWaitTimeout(const ros::WallTimerEvent& event);
   bool imuLive(const ros::Time& stamp) const;
   bool imuAnswers(const ros::Time& stamp) const;  // the last /imu/data is the one of this /joint_states
+  bool imuPending(const ros::Time& stamp) const;  // the cycle of `stamp` waits for its /imu/data
+  // The cycle of `stamp` waits for cmd_vel_stamped (~lockstep_cmd_gap > 0): a live stamped command stream
+  // (newest stamp at most lockstep_cmd_gap before `stamp`) has not reached `stamp` yet.
+  bool cmdPending(const ros::Time& stamp) const;
   void restart(const ros::Time& stamp);
   bool sitDown(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool standUp(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
@@ -124,6 +128,16 @@ private:
   std::size_t imu_wait_timeouts_ = 0;   // of those, completed with an older sample (bound passed)
   std::size_t imu_wait_preempted_ = 0;  // of those, completed because the next /joint_states came first
   std::size_t restarts_ = 0;            // /joint_states stamp jumped back (simulator reset)
+  ros::Time last_diag_;                 // ROS time of the last diagnostics report (finishCycle)
+  std::mutex diag_mutex_;               // guards last_diag_
+  // [s] lockstep: hold a cycle while the stamped command stream is at most this far behind it (0: never).
+  // Set with the simulator's stamped force chain (assist_lockstep.yaml), whose commands stream at 80 Hz:
+  // the chain is then inside the lockstep and no command arrives after its cycle.
+  double lockstep_cmd_gap_ = 0.0;
+  double newest_cmd_stamp_ = 0.0;  // [s] newest cmd_vel_stamped stamp of this timeline
+  bool have_cmd_stamp_ = false;
+  std::size_t cmd_waits_ = 0;          // cycles held for cmd_vel_stamped
+  std::size_t cmd_wait_timeouts_ = 0;  // of those, run when the bound passed (the command may come late)
   ros::Subscriber cmd_stamped_sub_;
 
   ros::Subscriber joint_sub_;
