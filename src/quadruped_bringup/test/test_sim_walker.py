@@ -57,7 +57,8 @@ FALLBACKS = ("missed deadlines", "held cycles run without their /imu/data (wait 
              "cmd_vel_stamped late (stamp before the last cycle)",
              "held cycles run without their cmd_vel_stamped (wait bound passed)")
 # Reported with the figures: the follower and the mux must have seen the reset.
-RESETS = ("clock resets", "restarts (stamp jumped back)", "rejected commands", "cycles held for cmd_vel_stamped")
+RESETS = ("clock resets", "restarts (stamp jumped back)", "rejected commands", "cycles held for cmd_vel_stamped",
+          "cmd_vel_stamped dropped (over 1 s ahead of the stream)")
 
 
 def mean_std(values):
@@ -172,16 +173,18 @@ class SimFollow(unittest.TestCase):
         with self.lock:
             return {k: int(v) for k, (v, _, key) in self.diag.items() if key in keys}
 
-    def restart(self, t_end):
-        """Waits for the stack, then /sim/reset: sim, filter, gait, follower and mux start over at t = 0. Commands
-        of the old timeline still on their way when the gait restarts stay queued in it until their stamp: the
-        old timeline must first have passed the trial's end."""
+    def restart(self):
+        """Waits for the stack, then /sim/reset: sim, filter, gait, follower and mux start over at t = 0. A command
+        of the old timeline still on its way when the gait restarts is dropped by the gait (over 1 s ahead of the
+        stream), so the old timeline must have passed 2 s."""
         d = self.driver
-        # The stack is up: /clock runs, the gait listens on cmd_vel_stamped and reports a mode (any: before the
+        # The stack is up (all its nodes start over together at the reset): /clock runs, the gait listens on cmd_vel_stamped and reports a mode (any: before the
         # reset the walker may already be pulling it).
         d.wait_for(lambda: d.now() is not None and d.pub.get_num_connections() > 0 and d.state is not None,
                    "/clock, gait_node on cmd_vel_stamped and /gait/state")
-        d.wait_until(t_end + 1.0)
+        # ... and the follower and the mux: the mux forwards the follower's commands.
+        d.wait_for(lambda: "follower" in self.active and self.cmds, "command_mux forwarding force_follower")
+        d.wait_until(2.0)
         t_reset = d.now()
         d.restart()
         with self.lock:
@@ -193,7 +196,6 @@ class SimFollow(unittest.TestCase):
                    "the first diagnostics after /sim/reset")
         self.baseline_t = d.now()
         self.t_reset = (t_reset, time.monotonic() - self.wall_start)
-        self.active = set()
         self.fallen = False  # (the latched /sim/fallen of the reset has arrived: it precedes t = 0.1 s)
         self.mode_at_start = None
         return self.counters(FALLBACKS)
@@ -221,7 +223,7 @@ class SimFollow(unittest.TestCase):
         t0, t1 = start + settle, start + settle + duration
         t_end = t1 + (1.5 if release >= 0.0 else 0.0)
         d = self.driver
-        fallbacks_before = self.restart(t_end)
+        fallbacks_before = self.restart()
         wall0 = time.monotonic()
         d.wait_until(t_end + 0.01)
         wall = time.monotonic() - wall0

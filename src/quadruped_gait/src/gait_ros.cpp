@@ -663,6 +663,14 @@ void GaitRos::cmdVelStampedCallback(const geometry_msgs::TwistStamped::ConstPtr&
     c.vx = msg->twist.linear.x;
     c.vy = msg->twist.linear.y;
     c.wz = msg->twist.angular.z;
+    // A stream command is at most its sender's delay ahead of the cycles (the mux rejects more than its max_lead);
+    // one far ahead was sent on the old timeline and delivered after a restart.
+    constexpr double kMaxStreamLead = 1.0;  // [s]
+    if (lockstep_cmd_gap_ > 0.0 && have_cycle_ && c.stamp > last_t_ + kMaxStreamLead)
+    {
+      ++stream_dropped_;
+      return;  // scheduled, it would apply when the new timeline reaches its stamp
+    }
     const std::size_t late = schedule_.late();
     if (!schedule_.add(c, have_cycle_ ? last_t_ : -std::numeric_limits<double>::infinity()))
     {
@@ -675,14 +683,8 @@ void GaitRos::cmdVelStampedCallback(const geometry_msgs::TwistStamped::ConstPtr&
                         "gait: cmd_vel_stamped stamped %.4f arrived after the cycle %.4f: applied at the next cycle",
                         c.stamp, last_t_);
     }
-    // A stream command is at most its sender's delay ahead of the cycles; one far ahead (of the old timeline,
-    // delivered after a restart) is no progress of the stream.
-    constexpr double kMaxStreamLead = 1.0;  // [s]
-    if (!have_cycle_ || c.stamp <= last_t_ + kMaxStreamLead)
-    {
-      newest_cmd_stamp_ = have_cmd_stamp_ ? std::max(newest_cmd_stamp_, c.stamp) : c.stamp;
-      have_cmd_stamp_ = true;
-    }
+    newest_cmd_stamp_ = have_cmd_stamp_ ? std::max(newest_cmd_stamp_, c.stamp) : c.stamp;
+    have_cmd_stamp_ = true;
     // A cycle held for the command stream runs once the stream has reached it (and its /imu/data is in).
     if (pending_ && !cmdPending(pending_->stamp) && !imuPending(pending_->stamp))
     {
@@ -745,6 +747,7 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("cmd_vel_stamped received", schedule_.received());
   stat.add("cmd_vel_stamped late (stamp before the last cycle)", schedule_.late());
   stat.add("cycles held for cmd_vel_stamped", cmd_waits_);
+  stat.add("cmd_vel_stamped dropped (over 1 s ahead of the stream)", stream_dropped_);
   stat.add("held cycles run without their cmd_vel_stamped (wait bound passed)", cmd_wait_timeouts_);
   stat.add("cmd_vel_stamped rejected", schedule_.rejected());
   stat.add("cmd_vel_stamped pending", schedule_.pending());

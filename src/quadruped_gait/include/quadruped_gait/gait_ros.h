@@ -138,6 +138,7 @@ private:
   bool have_cmd_stamp_ = false;
   std::size_t cmd_waits_ = 0;          // cycles held for cmd_vel_stamped
   std::size_t cmd_wait_timeouts_ = 0;  // of those, run when the bound passed (the command may come late)
+  std::size_t stream_dropped_ = 0;     // lockstep_cmd_gap > 0: commands stamped over 1 s after the last cycle
   ros::Subscriber cmd_stamped_sub_;
 
   ros::Subscriber joint_sub_;
