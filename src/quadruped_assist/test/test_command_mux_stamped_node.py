@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """rostest of command_mux in stamped mode (assist.yaml + assist_lockstep.yaml), sim time driven by this test:
-the follower input is TwistStamped and forwarded with its own stamp; teleop (a plain Twist) is timed at now +
-twist_delay; idle zeros at now + twist_delay, the e-stop zero at now; nothing on /cmd_vel; a clock reset
-drops the old timeline's commands and is counted."""
+the follower input is TwistStamped and forwarded with its own stamp (every one answered at its stamp, with
+teleop's command or the e-stop zero when those win); teleop (a plain Twist) is timed at now + twist_delay; idle
+zeros at now + twist_delay, the e-stop zero at now; nothing on /cmd_vel; a clock reset drops the old
+timeline's commands and is counted."""
 import threading
 import time
 import unittest
@@ -121,19 +122,25 @@ class CommandMuxStampedNodeTest(unittest.TestCase):
         self.assertEqual([m.header.stamp.to_nsec() for m in fwd], sent)
         # Teleop (plain Twist) overrides it, timed now + twist_delay.
         n = len(self.since(0))
-        self.run_for(0.3, follower=0.15, teleop=-0.1)
+        sent = self.run_for(0.3, follower=0.15, teleop=-0.1)
         self.assertEqual(self.active, "teleop")
         tele = [m for m in self.since(n) if m.twist.linear.x == -0.1]
         self.assertGreater(len(tele), 5)
         self.assertTrue(self.now_plus(tele, self.delay))
+        # Every follower command is still answered at its stamp, with the selection there (teleop's command
+        # once teleop is in): the output stream stays as dense as the follower's (gait_node's lockstep hold).
+        at = {m.header.stamp.to_nsec(): m.twist.linear.x for m in self.since(n)}
+        self.assertTrue(all(s in at for s in sent), "a follower command was not answered at its stamp")
+        self.assertEqual(at[sent[-1]], -0.1)
         # E-stop: zero at now (as soon as possible) while both publish.
         n = len(self.since(0))
         self.estop_pub.publish(Bool(data=True))
         time.sleep(0.3)
-        self.run_for(0.3, follower=0.15, teleop=-0.1)
+        sent = self.run_for(0.3, follower=0.15, teleop=-0.1)
         self.assertEqual(self.active, "estop")
         stop = self.since(n)
         self.assertTrue(stop and all(m.twist.linear.x == 0.0 for m in stop))
+        self.assertTrue(set(sent) <= {m.header.stamp.to_nsec() for m in stop}, "e-stop zeros at the follower stamps")
         self.assertTrue(self.now_plus(stop[:1], 0.0), stop[0].header.stamp.to_sec())
         self.estop_pub.publish(Bool(data=False))
         time.sleep(0.3)

@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""rostest of gait_node's lockstep hold on the stamped command stream (~lockstep_cmd_gap 0.1 s, wall bound
+~lockstep_imu_wait 0.5 s): a cycle whose live stream (newest cmd_vel_stamped at most 0.1 s before it) has not
+reached it is held until a command stamped at or after it arrives, or the bound passes (counted); a cycle
+without a live stream is not held; a command over 1 s ahead of the last cycle is dropped (counted). This test
+is the joint source: it sends each /joint_states and waits for the /gait/foot_targets answering it."""
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import TwistStamped
+from quadruped_msgs.msg import FootTargets
+from sensor_msgs.msg import JointState
+
+DT = 0.0033  # [s] control period
+T0 = 100.0  # [s] stamp of the first cycle
+
+
+class GaitCmdHoldTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_gait_cmd_hold")
+        stance = rospy.get_param("~nominal_stance")
+        cls.names = sorted(stance.keys())
+        cls.positions = [stance[n] for n in cls.names]
+        cls.lock = threading.Lock()
+        cls.answered = {}  # stamp [ns] -> wall time of the answer
+        cls.values = {}
+        rospy.Subscriber("gait/foot_targets", FootTargets, cls.on_targets, tcp_nodelay=True)
+        rospy.Subscriber("diagnostics", DiagnosticArray, cls.on_diag)
+        cls.js_pub = rospy.Publisher("joint_states", JointState, queue_size=10, tcp_nodelay=True)
+        cls.cmd_pub = rospy.Publisher("cmd_vel_stamped", TwistStamped, queue_size=10, tcp_nodelay=True)
+        cls.k = 0
+        end = time.monotonic() + 30.0
+        while time.monotonic() < end and (cls.js_pub.get_num_connections() == 0 or
+                                          cls.cmd_pub.get_num_connections() == 0):
+            time.sleep(0.05)
+
+    @classmethod
+    def on_targets(cls, msg):
+        with cls.lock:
+            cls.answered[msg.header.stamp.to_nsec()] = time.monotonic()
+
+    @classmethod
+    def on_diag(cls, msg):
+        with cls.lock:
+            for s in msg.status:
+                if s.name.endswith(": gait"):
+                    cls.values = {kv.key: kv.value for kv in s.values}
+
+    def stamp(self, k):
+        return rospy.Time.from_sec(T0 + k * DT)
+
+    def send_state(self):
+        """Sends the next cycle's /joint_states; returns its stamp."""
+        self.__class__.k += 1
+        msg = JointState()
+        msg.header.stamp = self.stamp(self.k)
+        msg.name = self.names
+        msg.position = self.positions
+        self.js_pub.publish(msg)
+        return msg.header.stamp
+
+    def send_cmd(self, stamp):
+        m = TwistStamped()
+        m.header.stamp = stamp
+        self.cmd_pub.publish(m)
+
+    def answer(self, stamp, timeout):
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            with self.lock:
+                if stamp.to_nsec() in self.answered:
+                    return self.answered[stamp.to_nsec()]
+            time.sleep(0.002)
+        return None
+
+    def counter(self, key):
+        with self.lock:
+            return int(self.values.get(key, -1))
+
+    def wait_counter(self, key, value):
+        end = time.monotonic() + 10.0
+        while time.monotonic() < end and self.counter(key) != value:
+            self.send_state()  # diagnostics go out from the cycles (once a second of ROS time)
+            time.sleep(0.05)
+        return self.counter(key)
+
+    def test_hold(self):
+        # No stream yet: every cycle is answered (nothing to wait for).
+        for _ in range(20):
+            self.assertIsNotNone(self.answer(self.send_state(), 5.0), "cycle without a stream not answered")
+        # A stream ahead of the cycles: answered.
+        self.send_cmd(self.stamp(self.k + 6))
+        for _ in range(5):
+            self.assertIsNotNone(self.answer(self.send_state(), 5.0))
+        # The stream (newest stamp k + 6) is behind the cycle k + 7: held until a command stamped >= it comes.
+        held = self.send_state()
+        self.assertIsNone(self.answer(held, 0.2), "a cycle the live stream has not reached ran without waiting")
+        sent = time.monotonic()
+        self.send_cmd(held)
+        answered = self.answer(held, 5.0)
+        self.assertIsNotNone(answered, "the held cycle did not run once the stream reached it")
+        self.assertGreater(answered, sent)
+        # Nobody answers: the cycle runs when the bound passes, counted.
+        self.send_cmd(self.stamp(self.k + 3))
+        for _ in range(3):
+            self.assertIsNotNone(self.answer(self.send_state(), 5.0))
+        self.assertIsNotNone(self.answer(self.send_state(), 5.0), "the wall bound did not release the held cycle")
+        # The stream stopped over 0.1 s ago (30 cycles): cycles run without waiting.
+        self.__class__.k += 40
+        key = "held cycles run without their cmd_vel_stamped (wait bound passed)"
+        self.assertEqual(self.wait_counter(key, 1), 1)
+        for _ in range(5):
+            self.assertIsNotNone(self.answer(self.send_state(), 0.3), "held although the stream stopped")
+        # A command over 1 s ahead of the last cycle (the old timeline's, after a reset) is dropped.
+        self.send_cmd(self.stamp(self.k + 400))
+        self.assertEqual(self.wait_counter("cmd_vel_stamped dropped (over 1 s ahead of the stream)", 1), 1)
+        self.assertIsNotNone(self.answer(self.send_state(), 0.3), "a dropped command must not hold or release")
+        self.assertGreaterEqual(self.counter("cycles held for cmd_vel_stamped"), 2)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("quadruped_bringup", "gait_cmd_hold", GaitCmdHoldTest)
