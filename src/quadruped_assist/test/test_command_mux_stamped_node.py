@@ -144,7 +144,7 @@ class CommandMuxStampedNodeTest(unittest.TestCase):
         self.assertTrue(self.now_plus(stop[:1], 0.0), stop[0].header.stamp.to_sec())
         self.estop_pub.publish(Bool(data=False))
         time.sleep(0.3)
-        self.run_for(0.2, follower=0.15)
+        self.run_for(0.6, follower=0.15)  # teleop times out (0.5 s after its last command)
         self.assertEqual(self.active, "follower")
         # Clock reset (/sim/reset): back to t = 10 s. The old timeline's commands are dropped (none, zeros),
         # counted; the follower's commands of the new timeline are selected again.

@@ -94,10 +94,10 @@ class GaitCmdHoldTest(unittest.TestCase):
         for _ in range(20):
             self.assertIsNotNone(self.answer(self.send_state(), 5.0), "cycle without a stream not answered")
         # A stream ahead of the cycles: answered.
-        self.send_cmd(self.stamp(self.k + 6))
+        self.send_cmd(self.stamp(self.k + 5))
         for _ in range(5):
             self.assertIsNotNone(self.answer(self.send_state(), 5.0))
-        # The stream (newest stamp k + 6) is behind the cycle k + 7: held until a command stamped >= it comes.
+        # The stream (newest stamp k + 5) is behind the cycle k + 6: held until a command stamped >= it comes.
         held = self.send_state()
         self.assertIsNone(self.answer(held, 0.2), "a cycle the live stream has not reached ran without waiting")
         sent = time.monotonic()

@@ -31,6 +31,7 @@ Parameters (private):
   max_cmd_ripple, min_cmd_ripple [m/s] bounds of the std of /cmd_vel linear.x in the window (optional)
   max_force_dev, min_force_dev [N] bounds of the RMS deviation of force.x in the window (optional)
   expect_speed  [m/s] recorded robot speed (optional): |speed - expect_speed| <= margin_speed (0.003)
+  dump          file to write the run's commands and ground-truth messages to (optional, by hand)
 """
 import bisect
 import hashlib
@@ -178,27 +179,29 @@ class SimFollow(unittest.TestCase):
         of the old timeline still on its way when the gait restarts is dropped by the gait (over 1 s ahead of the
         stream), so the old timeline must have passed 2 s."""
         d = self.driver
-        # The stack is up (all its nodes start over together at the reset): /clock runs, the gait listens on cmd_vel_stamped and reports a mode (any: before the
-        # reset the walker may already be pulling it).
+        # The stack is up (all its nodes start over together at the reset): /clock runs, the gait listens on
+        # cmd_vel_stamped and reports a mode (any: before the reset the walker may already be pulling it).
         d.wait_for(lambda: d.now() is not None and d.pub.get_num_connections() > 0 and d.state is not None,
                    "/clock, gait_node on cmd_vel_stamped and /gait/state")
         # ... and the follower and the mux: the mux forwards the follower's commands.
         d.wait_for(lambda: "follower" in self.active and self.cmds, "command_mux forwarding force_follower")
         d.wait_until(2.0)
+        # Baseline: the gait's and the sim's counters reported after 2 s, just before the reset (start-up, while the
+        # nodes connect, may count fallbacks; the old timeline is thrown away). The reset itself is in the trial: a
+        # cycle it leaves unanswered (a known race of /sim/reset, see the quadruped_assist README) fails it.
+        t_base = d.now()
+        d.wait_for(lambda: self.diag_after(t_base, (("gait_node", FALLBACKS), ("sim_node", FALLBACKS))),
+                   "diagnostics after t = %.2f s" % t_base)
+        before = self.counters(FALLBACKS)
+        self.baseline_t = t_base
         t_reset = d.now()
         d.restart()
         with self.lock:
             self.diag = {}  # from now on: the counters as of the new timeline
-        # Baseline: the first diagnostics of the new timeline from t = 0.5 s (the reset itself may count a
-        # fallback: the first state after it may wait for the restarted gait). From there on every cycle of the
-        # trial must have had its inputs.
-        d.wait_for(lambda: self.diag_after(0.5, (("gait_node", FALLBACKS), ("sim_node", FALLBACKS))),
-                   "the first diagnostics after /sim/reset")
-        self.baseline_t = d.now()
         self.t_reset = (t_reset, time.monotonic() - self.wall_start)
         self.fallen = False  # (the latched /sim/fallen of the reset has arrived: it precedes t = 0.1 s)
         self.mode_at_start = None
-        return self.counters(FALLBACKS)
+        return before
 
     def period_speed(self, truth, times, t):
         """Mean horizontal speed [m/s] over the gait period centred on t (path length of 0.05 s chords)."""
@@ -243,6 +246,11 @@ class SimFollow(unittest.TestCase):
         new_fallbacks = {k: v - fallbacks_before.get(k, 0) for k, v in fallbacks.items()
                          if v != fallbacks_before.get(k, 0)}
         resets = self.counters(RESETS)
+        dump = rospy.get_param("~dump", "")
+        if dump:  # by hand: the run's commands and ground truth, to find where two runs part
+            with open(dump, "w") as f:
+                f.writelines("cmd %d %r\n" % (int(round(t * 1e9)), c) for t, c in cmds)
+                f.writelines("truth %d %s\n" % (ns, b.hex()) for ns, b in raw)
         # One ground-truth message per cycle from the reset on (none missed by this recorder).
         self.assertEqual([r[0] for r in raw], [k * CYCLE_NS for k in range(len(raw))], "ground-truth cycles missing")
         times = [s[0] for s in truth]
@@ -260,7 +268,7 @@ class SimFollow(unittest.TestCase):
         print("RESULT %s: robot %.4f m/s (walker %.3f), force.x mean %.3f N dev %.3f N peak %.3f N, cmd vx %.5f "
               "ripple %.5f m/s, body ripple %.5f m/s; %d ground-truth messages to t = %.2f s sha256 %s; %d commands "
               "sha256 %s; %.1f s wall (sim %.1f s; reset at sim %.2f s, %.1f s wall after the test started); fallbacks "
-              "in the trial (from t = %.2f s) %s (all since start: %s); %s" % (
+              "in the trial (from t = %.2f s before the reset) %s (all since start: %s); %s" % (
                   name, v, v_walk, f_mean, f_dev, f_peak, c_mean, c_ripple, b_ripple, len(raw), t_end, digest[:16],
                   len([c for c in cmds if c[0] <= t_end]), cmd_digest[:16], wall, t_end, self.t_reset[0],
                   self.t_reset[1], self.baseline_t, new_fallbacks or "none",

@@ -270,7 +270,9 @@ bool GaitRos::extractJoints(const sensor_msgs::JointState& msg, LegJoints& joint
 
 void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
 {
-  const ros::Time stamp = msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp;
+  // A zero stamp means "now", except in lockstep: there it is the simulator's t = 0 (after /sim/reset), and taking
+  // ROS time instead (the old timeline's, until /clock has jumped back here too) left that state unanswered.
+  const ros::Time stamp = (msg->header.stamp.isZero() && !lockstep_) ? ros::Time::now() : msg->header.stamp;
   CycleMessages held;
   CycleMessages messages;
   bool have_held = false;
