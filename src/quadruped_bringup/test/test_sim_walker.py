@@ -186,13 +186,18 @@ class SimFollow(unittest.TestCase):
         # ... and the follower and the mux: the mux forwards the follower's commands.
         d.wait_for(lambda: "follower" in self.active and self.cmds, "command_mux forwarding force_follower")
         d.wait_until(2.0)
-        # Baseline: the gait's and the sim's counters reported after 2 s, just before the reset (start-up, while the
-        # nodes connect, may count fallbacks; the old timeline is thrown away). The reset itself is in the trial: a
-        # cycle it leaves unanswered (a known race of /sim/reset, see the quadruped_assist README) fails it.
-        t_base = d.now()
-        d.wait_for(lambda: self.diag_after(t_base, (("gait_node", FALLBACKS), ("sim_node", FALLBACKS))),
-                   "diagnostics after t = %.2f s" % t_base)
-        before = self.counters(FALLBACKS)
+        # Baseline: the gait's and the sim's counters just before the reset, once they have stayed unchanged over a
+        # second of sim time (start-up, while the nodes connect, may count fallbacks; the old timeline is thrown
+        # away). The reset itself is in the trial: a cycle it leaves without its inputs fails it.
+        nodes = (("gait_node", FALLBACKS), ("sim_node", FALLBACKS))
+        before = None
+        for _ in range(10):  # bounded: a stack that keeps falling back fails the trial below
+            t_base = d.now()
+            d.wait_for(lambda: self.diag_after(t_base + 1.0, nodes), "diagnostics after t = %.2f s" % (t_base + 1.0))
+            counters = self.counters(FALLBACKS)
+            if counters == before:
+                break
+            before = counters
         self.baseline_t = t_base
         t_reset = d.now()
         d.restart()

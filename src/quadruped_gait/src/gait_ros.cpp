@@ -406,7 +406,11 @@ void GaitRos::restart(const ros::Time& stamp)
   });
   gait_->setWalkingEnabled(walking_requested_ && !estop_);  // the e-stop outlives a restart
   schedule_.clear();
-  have_cmd_stamp_ = false;  // the stream of the old timeline is no reference for the new one
+  // The old timeline's stream is no reference for the new one. With the stream hold on, the stream is taken as
+  // live from the restart: the simulator's force chain answers from its first step on (a load-cell sample at the
+  // first step after /sim/reset), and its first commands must not arrive after their cycles either.
+  have_cmd_stamp_ = lockstep_cmd_gap_ > 0.0;
+  newest_cmd_stamp_ = stamp.toSec();
   last_marker_ = ros::Time();
   ++restarts_;
   ROS_WARN("gait: /joint_states stamp jumped back from %.4f to %.4f s: gait restarted", last_t_, stamp.toSec());
