@@ -279,7 +279,7 @@ class SimFollow(unittest.TestCase):
                   self.t_reset[1], self.baseline_t, new_fallbacks or "none",
                   d.fallback_report() or "none", ", ".join("%s %d" % kv for kv in sorted(resets.items()))))
         print("%s: walker %.3f m/s, robot %.3f m/s (%+.1f %%); handle force.x mean %.2f N, RMS deviation %.2f N, "
-              "peak |f| %.2f N; /cmd_vel vx %.4f m/s, ripple (std) %.4f m/s; body vx %.4f m/s, ripple (std) "
+              "peak |f| %.2f N; cmd_vel_stamped vx %.4f m/s, ripple (std) %.4f m/s; body vx %.4f m/s, ripple (std) "
               "%.4f m/s; mux inputs %s" % (name, v_walk, v, 100.0 * (v / v_walk - 1.0), f_mean, f_dev, f_peak,
                                            c_mean, c_ripple, b_mean, b_ripple, sorted(self.active)))
         self.assertIn(self.mode_at_start, ("standing", "walking"),
@@ -373,7 +373,8 @@ class SimFollow(unittest.TestCase):
         f_after, _ = mean_std([f[1] for f in forces if release <= f[0] <= release + max_stop])
         v_before = self.period_speed(truth, times, release - 0.5 * GAIT_PERIOD)
         v_after = self.period_speed(truth, times, release + max_stop + 0.5 * GAIT_PERIOD)
-        print("%s: button released at %.1f s: /cmd_vel zero after %.3f s, push %.2f N meanwhile; body speed %.3f "
+        print("%s: button released at %.1f s: command (cmd_vel_stamped) zero after %.3f s, push %.2f N meanwhile; "
+              "body speed %.3f "
               "m/s before, %.3f m/s over the gait period from release + %.1f s" %
               (name, release, t_zero, f_after, v_before, v_after, max_stop))
         self.assertLess(t_zero, max_stop)
