@@ -16,7 +16,7 @@ import rospy
 import rostest
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, Twist, WrenchStamped
+from geometry_msgs.msg import Point, Twist, TwistStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from quadruped_msgs.msg import FootTargets, GaitState
 from sensor_msgs.msg import Imu, JointState
@@ -116,6 +116,11 @@ def write_bag(path, duration=6.0, topics=None, compression="lz4", chunk_threshol
                 c = Twist()
                 c.linear.x = SPEED if moving else 0.0
                 bag.write("/cmd_vel", c, st)
+            if k % 30 == 0 and want("/cmd_vel_stamped"):  # 10 Hz, stamped at the cycle it takes effect
+                c = TwistStamped()
+                c.header.stamp = st
+                c.twist.linear.x = SPEED if moving else 0.0
+                bag.write("/cmd_vel_stamped", c, st)
             if k % 300 == 0 and want("/diagnostics"):
                 d = DiagnosticArray()
                 d.header.stamp = st
@@ -199,6 +204,20 @@ class AnalyzeSynthetic(unittest.TestCase):
         self.assertIn("/gait/state", un["heading_rms_deg"])
         self.assertIn("/loadcell/force", r["topics_missing"])
         self.assertIn("not available", so)
+
+    def test_stamped_commands(self):
+        # A lockstep trial has only /cmd_vel_stamped (the trial driver's profile or the mux in stamped mode).
+        bag = os.path.join(self.dir, "stamped.bag")
+        write_bag(bag, duration=4.0, topics={"/joint_states", "/sim/ground_truth", "/cmd_vel_stamped"})
+        out = os.path.join(self.dir, "stamped")
+        rc, so, se = analyze(bag, out)
+        self.assertEqual(rc, 0, se)
+        with open(os.path.join(out, "metrics.json")) as f:
+            r = json.load(f)
+        self.assertAlmostEqual(r["metrics"]["mean_cmd_vx"], SPEED, places=6)
+        self.assertIsNotNone(r["metrics"]["speed_error"])
+        self.assertIn("/cmd_vel taken from /cmd_vel_stamped", r["notes"])
+        self.assertNotIn("/cmd_vel", r["topics_missing"])
 
     def test_truncated_bag(self):
         bag = os.path.join(self.dir, "truncated.bag")

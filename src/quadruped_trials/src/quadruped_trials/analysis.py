@@ -327,7 +327,10 @@ def analyze(bag_path, out_dir, window=None, settle=1.0, leg="fr", plots=True, re
     params, params_src = load_params(data, bag_path, params_file)
     r = compute(data, params, window, settle)
     present = sorted(data["bag"]["topics"])
-    expected = sorted(v for k, v in bagdata.TOPICS.items() if k not in ("event", "info"))
+    # The stamped command topics stand in for the plain ones (bagdata.read_trial): either is the command.
+    expected = sorted(v for k, v in bagdata.TOPICS.items()
+                      if k not in ("event", "info", "cmd_stamped", "assist_cmd_stamped")
+                      and not (k in ("cmd", "assist_cmd") and k + "_stamped" in data))
     out = {
         "bag": {k: v for k, v in data["bag"].items() if k != "topics"},
         "topics": data["bag"]["topics"],
@@ -338,6 +341,7 @@ def analyze(bag_path, out_dir, window=None, settle=1.0, leg="fr", plots=True, re
         "unavailable": r.unavailable,
         "sources": r.sources,
         "warnings": data["warnings"],
+        "notes": data.get("notes", []),
         "params_source": params_src,
         "info": _info(data),
         "plots": [],

@@ -16,7 +16,9 @@ TOPICS = {
     "truth": "/sim/ground_truth",
     "odom": "/odom",
     "cmd": "/cmd_vel",
+    "cmd_stamped": "/cmd_vel_stamped",
     "assist_cmd": "/assist/cmd_vel",
+    "assist_cmd_stamped": "/assist/cmd_vel_stamped",
     "mux_active": "/mux/active",
     "estop": "/estop",
     "gait_state": "/gait/state",
@@ -135,6 +137,14 @@ def read_trial(path):
         except (AttributeError, TypeError, ValueError, IndexError) as e:
             warnings.append("%s (%s) not understood: %s: %s" % (TOPICS[key], topics.get(TOPICS[key], {}).get("type"),
                                                                type(e).__name__, e))
+    # A lockstep trial commands the gait with stamped commands (the trial driver's profile, or the command mux in
+    # stamped mode): then they are the command, timed by the cycle they take effect at, not by their receipt.
+    for plain, stamped in (("cmd", "cmd_stamped"), ("assist_cmd", "assist_cmd_stamped")):
+        if plain not in data and stamped in data:
+            c = data[stamped]
+            order = np.argsort(c["t"], kind="stable")  # a profile may be sent ahead, in any order
+            data[plain] = {k: v[order] for k, v in c.items()}
+            data.setdefault("notes", []).append("%s taken from %s" % (TOPICS[plain], TOPICS[stamped]))
     return data
 
 
@@ -273,7 +283,9 @@ _CONVERTERS = {
     "truth": _odometry,
     "odom": _odometry,
     "cmd": _twist,
+    "cmd_stamped": _twist,
     "assist_cmd": _twist,
+    "assist_cmd_stamped": _twist,
     "mux_active": _string,
     "estop": _bool,
     "gait_state": _gait_state,
