@@ -7,7 +7,8 @@ catkin_package()
 # udev rules and the systemd unit are copied to /etc by hand (README "On the robot (UP board)").
 install(DIRECTORY config launch rviz systemd udev DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # record.launch's metadata node and replay.launch's path publisher.
-catkin_install_python(PROGRAMS scripts/record_metadata scripts/trial_paths DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/record_metadata scripts/trial_paths bench/bench_loop_latency
+                      DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

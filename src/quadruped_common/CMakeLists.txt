@@ -13,7 +13,7 @@ include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})  # ros_params.h
 
 # ROS-free: angles, file reads, validators, joint-name index. ros_params.h is header-only (ROS side).
-add_library(${PROJECT_NAME} src/angles.cpp src/files.cpp src/joint_index.cpp src/validate.cpp)
+add_library(${PROJECT_NAME} src/angles.cpp src/files.cpp src/joint_index.cpp src/latency_stats.cpp src/validate.cpp)
 target_compile_features(${PROJECT_NAME} PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME} PRIVATE ${warnings})
 
@@ -23,7 +23,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME} test/test_main.cpp test/test_angles.cpp test/test_files.cpp test/test_joint_index.cpp
-                   test/test_validate.cpp)
+                   test/test_latency_stats.cpp test/test_validate.cpp)
   target_compile_options(test_${PROJECT_NAME} PRIVATE ${warnings})
   target_link_libraries(test_${PROJECT_NAME} ${PROJECT_NAME})
 endif()

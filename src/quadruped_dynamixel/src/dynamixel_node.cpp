@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <stdexcept>
 
@@ -214,16 +215,20 @@ void DynamixelNode::loop()
       next = Clock::now();
     }
     bool have_cmd = false;
+    ros::Time cmd_stamp;
     {
       std::lock_guard<std::mutex> lock(command_mutex_);
       if (new_command_)
       {
         cmd = command_;
+        cmd_stamp = command_stamp_;
         new_command_ = false;
         have_cmd = true;
       }
     }
     const auto t0 = Clock::now();
+    timespec cpu0{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
     const ros::Time stamp = ros::Time::now();  // the read starts now: /joint_states is stamped at the read
     bool sit = false;
     try
@@ -233,7 +238,15 @@ void DynamixelNode::loop()
       sit = r.request_sit_down;
       if (!r.event.empty())
         ROS_WARN("dynamixel_node: %s", r.event.c_str());
+      const auto written = Clock::now();  // the cycle reads, then writes the goals
       publish(stamp);
+      std::lock_guard<std::mutex> stats(stats_mutex_);
+      for (const PublishedRead& p : recent_reads_)
+        if (have_cmd && p.stamp == cmd_stamp)
+          read_to_write_.add(std::chrono::duration<double>(written - p.read_start).count());
+      recent_reads_.push_back(PublishedRead{stamp, t0, Clock::now()});
+      if (recent_reads_.size() > 8)
+        recent_reads_.pop_front();
     }
     catch (const std::exception& e)
     {
@@ -250,8 +263,12 @@ void DynamixelNode::loop()
     if (sit)
       requestSitDown();
     const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    timespec cpu1{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
     {
       std::lock_guard<std::mutex> lock(stats_mutex_);
+      cycle_cpu_.add(static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
+                     1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec));
       ++cycles_since_report_;
       cycle_time_sum_ += dt;
       cycle_time_max_ = std::max(cycle_time_max_, dt);
@@ -284,6 +301,13 @@ void DynamixelNode::publish(const ros::Time& stamp)
 
 void DynamixelNode::onCommand(const sensor_msgs::JointState::ConstPtr& msg)
 {
+  const auto received = std::chrono::steady_clock::now();
+  {
+    std::lock_guard<std::mutex> stats(stats_mutex_);
+    for (const PublishedRead& p : recent_reads_)
+      if (p.stamp == msg->header.stamp)
+        answer_latency_.add(std::chrono::duration<double>(received - p.published).count());
+  }
   std::lock_guard<std::mutex> lock(command_mutex_);
   if (msg->name.size() != msg->position.size())
   {
@@ -306,6 +330,7 @@ void DynamixelNode::onCommand(const sensor_msgs::JointState::ConstPtr& msg)
   for (std::size_t i = 0; i < msg->name.size(); ++i)
     if (command_index_[i] >= 0)
       command_[static_cast<std::size_t>(command_index_[i])] = msg->position[i];
+  command_stamp_ = msg->header.stamp;
   new_command_ = true;
 }
 
@@ -363,6 +388,14 @@ void DynamixelNode::diagnoseBus(diagnostic_updater::DiagnosticStatusWrapper& sta
       stat.add("mean cycle time [ms]", 1e3 * cycle_time_sum_ / static_cast<double>(cycles_since_report_));
       stat.add("max cycle time [ms]", 1e3 * cycle_time_max_);
     }
+    // Over the last 3000 cycles (10 s at 300 Hz).
+    stat.addf("answer latency p50 [ms]", "%.3f", 1e3 * answer_latency_.percentile(50.0));
+    stat.addf("answer latency p99 [ms]", "%.3f", 1e3 * answer_latency_.percentile(99.0));
+    stat.addf("read to write p50 [ms]", "%.3f", 1e3 * read_to_write_.percentile(50.0));
+    stat.addf("read to write p99 [ms]", "%.3f", 1e3 * read_to_write_.percentile(99.0));
+    stat.addf("cpu per cycle p50 [ms]", "%.3f", 1e3 * cycle_cpu_.percentile(50.0));
+    stat.addf("cpu per cycle p99 [ms]", "%.3f", 1e3 * cycle_cpu_.percentile(99.0));
+    stat.add("answered reads", answer_latency_.total());
     stat.add("sit-down requests", sit_down_requests_);
     stat.add("last sit-down request", sit_down_result_);
     cycles_since_report_ = 0;

@@ -7,12 +7,15 @@
 #include "quadruped_dynamixel/serial_port.h"
 
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <quadruped_common/latency_stats.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
 #include <std_srvs/SetBool.h>
 
 #include <atomic>
+#include <chrono>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -62,6 +65,7 @@ private:
   std::mutex command_mutex_;
   std::vector<double> command_;
   bool new_command_ = false;
+  ros::Time command_stamp_;                 // of the latest /joint_commands (the /joint_states it answers)
   std::vector<std::string> command_names_;  // names of the last message, with their joint index
   std::vector<int> command_index_;
   std::uint64_t bad_command_msgs_ = 0;
@@ -77,6 +81,15 @@ private:
   std::mutex stats_mutex_;
   std::uint64_t cycles_since_report_ = 0;
   double cycle_time_sum_ = 0.0, cycle_time_max_ = 0.0;
+  // Loop latency (issue 11 benchmark): a read's /joint_states -> its answering /joint_commands (answer), and the
+  // read -> the Sync Write of that answer (read to write); plus the driver's own CPU time per cycle.
+  struct PublishedRead
+  {
+    ros::Time stamp;
+    std::chrono::steady_clock::time_point read_start, published;
+  };
+  std::deque<PublishedRead> recent_reads_;  // the last few, to match answers by stamp
+  quadruped_common::LatencyStats answer_latency_, read_to_write_, cycle_cpu_;
   ros::WallTime last_report_;
   double measured_rate_ = 0.0;
   std::uint64_t sit_down_requests_ = 0;
