@@ -52,6 +52,10 @@ start_group()  # logfile command...: runs the command in its own process group, 
 }
 wait_sim_time()  # T: until /clock reaches T s (sim time), at most 600 s of wall time
 {
+  for _ in $(seq 1 300); do
+    rostopic list > /dev/null 2>&1 && break
+    sleep 0.2
+  done
   python3 - "$1" << 'EOF'
 import sys, time
 import rospy
@@ -79,15 +83,13 @@ human:
   step_times: [8.0, 14.0, 20.0]
   step_speeds: [0.10, 0.15, 0.05]
 EOF
-# The recorder first (its roslaunch starts the master), so that the bag holds the trial from the start.
-start_group "$work/record.log" roslaunch -p "$port" quadruped_bringup record.launch prefix:="$work/assist" \
-  launch_args:="sim.launch assist=true sim_overrides=walker.yaml (docs/make_tour_figures.sh)"
-for i in $(seq 1 300); do
-  rosnode list 2> /dev/null | grep -q '^/record$' && break
-  sleep 0.2
-done
+# As a user does it: the simulator first (its roslaunch starts the master and sets /use_sim_time, so that the
+# recorder stamps in sim time), then the recorder; the walker starts at t = 8 s, long after both are up.
 start_group "$work/sim.log" roslaunch -p "$port" quadruped_bringup sim.launch assist:=true \
   sim_overrides:="$work/walker.yaml"
+wait_sim_time 0.5
+start_group "$work/record.log" roslaunch -p "$port" quadruped_bringup record.launch prefix:="$work/assist" \
+  launch_args:="sim.launch assist=true sim_overrides=walker.yaml (docs/make_tour_figures.sh)"
 wait_sim_time "$end_time"
 cleanup
 test -s "$work/assist.bag" || { echo "tour: no bag (see $work/record.log)"; exit 1; }
