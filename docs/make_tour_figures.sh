@@ -50,17 +50,17 @@ start_group()  # logfile command...: runs the command in its own process group, 
   setsid "$@" > "$log" 2>&1 &
   pids+=("$!")
 }
-wait_sim_time()  # T: until /clock reaches T s (sim time), at most 600 s of wall time
+wait_sim_time()  # T [LIMIT]: until /clock reaches T s (sim time), at most LIMIT (600) s of wall time
 {
   for _ in $(seq 1 300); do
     rostopic list > /dev/null 2>&1 && break
     sleep 0.2
   done
-  python3 - "$1" << 'EOF'
+  python3 - "$1" "${2:-600}" << 'EOF'
 import sys, time
 import rospy
 from rosgraph_msgs.msg import Clock
-target, deadline, now = float(sys.argv[1]), time.time() + 600.0, [0.0]
+target, deadline, now = float(sys.argv[1]), time.time() + float(sys.argv[2]), [0.0]
 rospy.init_node("tour_wait_clock", anonymous=True, disable_signals=True)
 rospy.Subscriber("/clock", Clock, lambda m: now.__setitem__(0, m.clock.to_sec()))
 while now[0] < target:
@@ -71,7 +71,7 @@ EOF
 }
 
 echo "tour: trial in $work (master on port $port)"
-rm -f "$work"/assist.bag "$work"/assist.bag.active "$work"/assist.*.yaml
+rm -f "$work"/assist.bag "$work"/assist.bag.active "$work"/assist.*.yaml "$work"/rviz_*.png
 cat > "$work/walker.yaml" << 'EOF'
 # sim_node overrides of the tour's trial (loaded over config/sim.yaml)
 physics:
@@ -101,13 +101,12 @@ if [ "${TOUR_SCREENSHOTS:-1}" != 0 ]; then
   display=":${TOUR_DISPLAY:-71}"
   start_group "$work/xvfb.log" Xvfb "$display" -screen 0 1280x800x24 -nolisten tcp
   sleep 2
-  # Replay at half speed from 10 s; capture at 16 s and 25 s of bag time (the paths grow as it plays).
+  # Replay at half speed from 6 s into the bag; capture at 17 s and 26 s of sim time (the bag's stamps and clock).
   start_group "$work/replay.log" env DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 \
-    roslaunch -p "$port" quadruped_bringup replay.launch bag:="$work/assist.bag" rate:=0.5 start:=10
+    roslaunch -p "$port" quadruped_bringup replay.launch bag:="$work/assist.bag" rate:=0.5 start:=6
   n=0
-  for t in 16.0 25.0; do
-    rosbag_t0=$(python3 -c 'import rosbag,sys; print(rosbag.Bag(sys.argv[1]).get_start_time())' "$work/assist.bag")
-    wait_sim_time "$(python3 -c "print($rosbag_t0 + $t)")"
+  for t in 17.0 26.0; do
+    wait_sim_time "$t" 120
     n=$((n + 1))
     import -display "$display" -window root -crop 1200x800+0+0 +repage "$work/rviz_$n.png"
   done
