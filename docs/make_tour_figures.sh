@@ -113,7 +113,7 @@ if [ "${TOUR_SCREENSHOTS:-1}" != 0 ]; then
   cleanup
 fi
 
-# Copy a selection into docs/img, as 64-colour PNGs (a few tens of kB each).
+# Copy a selection into docs/img: plots as 64-colour PNGs, screenshots at 3/4 size as 128-colour PNGs.
 python3 - "$work" "$img" << 'EOF'
 import json, os, sys
 from PIL import Image
