@@ -21,13 +21,14 @@ ws_source
 
 # Old results would be counted again: start from none.
 find build -path '*/test_results/*' \( -name '*.xml' -o -name '*.txt' \) -delete 2>/dev/null || true
-# Test binaries build in parallel; the tests then run one at a time (make -j1, one package at a
-# time). The simulator trials no longer depend on it (every input is part of the lockstep:
-# quadruped_gait README "Identical runs"), but they use the CPU fully, and this machine has 2 cores.
+# Test binaries build in parallel. The tests run one at a time within a package (make -j1) and two
+# packages at a time (-p 2): the simulator trials are reproducible whatever the load (every input is part of
+# the lockstep: quadruped_gait README "Identical runs"), and the node tests assert behaviour, never timing.
+# catkin keeps the dependency order, so quadruped_bringup's trials run after the packages they use.
 packages=$(catkin list --unformatted --quiet)
 catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD_JOBS:-$(nproc)}" \
   --catkin-make-args tests -- $packages
-catkin build --no-status --no-notify --no-deps --continue-on-failure -j 1 -p 1 \
+catkin build --no-status --no-notify --no-deps --continue-on-failure -j 1 -p 2 \
   --catkin-make-args run_tests -- $packages
 run_status=$?  # non-zero when a test target failed to build or a test binary crashed before writing results
 

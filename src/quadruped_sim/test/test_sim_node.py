@@ -172,11 +172,29 @@ class SimNodeTest(unittest.TestCase):
         rospy.ServiceProxy("/sim/reset", Empty)()  # drop the pulse scheduled 10 s ahead
 
     def test_4_nan_command_is_counted(self):
-        SimNodeTest.nan_once = True
-        ok = wait(lambda: self.diag is not None and int(self.diag.get("non-finite command values", "0")) > 0, 120.0)
+        def counted():
+            # Armed again until counted: the armed answer may go to a state from before test_3's reset still in
+            # flight, which sim_node drops (stamped after its last state), so it never reaches the counter.
+            SimNodeTest.nan_once = True
+            return self.diag is not None and int(self.diag.get("non-finite command values", "0")) > 0
+
+        ok = wait(counted, 120.0)
+        SimNodeTest.nan_once = False
         self.assertTrue(ok, self.diag)
         t1 = self.last_clock
         self.assertTrue(wait(lambda: self.last_clock - t1 > 0.5, 120.0), "sim stopped after a NaN command")
+
+    def test_4b_command_stamped_ahead_is_dropped(self):
+        # A command stamped after every state published (an answer to a state of the timeline before a reset)
+        # is dropped and counted, not applied.
+        before = int(self.diag_after(self.last_clock).get("commands from before a reset dropped", "0"))
+        cmd = JointState()
+        cmd.header.stamp = rospy.Time.from_sec(self.last_clock + 100.0)
+        cmd.name = sorted(self.stance)
+        cmd.position = [self.stance[n] + 0.3 for n in cmd.name]
+        self.pub.publish(cmd)
+        after = int(self.diag_after(self.last_clock + 0.1).get("commands from before a reset dropped", "0"))
+        self.assertEqual(after, before + 1)
 
     def test_5_reports_its_physics(self):
         # physics/solver and physics/substeps reach the simulator (the launch file overrides sim.yaml's).
@@ -237,17 +255,28 @@ class SimNodeTest(unittest.TestCase):
         SimNodeTest.mode = "sine"
         rospy.ServiceProxy("/sim/reset", Empty)()
 
-    def test_9_apply_wrench_force_and_torque(self):
+    def schedule_wrench(self, req, earliest):
+        """Schedules req at sim time >= earliest; the sim runs as fast as this test answers it, so a start that
+        passed before the service call arrived (a loaded machine) is moved later. Returns the start [s]."""
         wrench = rospy.ServiceProxy("/sim/apply_wrench", ApplyWrench)
+        t = max(earliest, self.last_clock + 0.3)
+        for _ in range(5):
+            req.start = rospy.Time.from_sec(t)
+            r = wrench(req)
+            if r.success:
+                return t
+            self.assertIn("before the sim time", r.message)
+            t = self.last_clock + 0.5
+        self.fail("apply_wrench refused five starts: %s" % r.message)
+
+    def test_9_apply_wrench_force_and_torque(self):
         standing = self.stand_after_reset()
-        t = standing.header.stamp.to_sec() + 0.2
         # Torque about z beyond what foot friction holds (about 4.5 N m), scheduled in sim time: the robot turns
         # counter-clockwise (REP-103).
         req = ApplyWrenchRequest()
         req.wrench.torque.z = 10.0
         req.duration = 0.3
-        req.start = rospy.Time.from_sec(t)
-        self.assertTrue(wrench(req).success)
+        t = self.schedule_wrench(req, standing.header.stamp.to_sec() + 0.2)
         before = self.wait_sim(t - 0.01)
         after = self.wait_sim(t + 1.0)
         turned = math.degrees(yaw(after.pose.pose.orientation) - yaw(before.pose.pose.orientation))
@@ -256,10 +285,9 @@ class SimNodeTest(unittest.TestCase):
         req = ApplyWrenchRequest()
         req.wrench.force.x = 60.0
         req.duration = 0.2
-        req.start = rospy.Time.from_sec(t + 1.1)
-        self.assertTrue(wrench(req).success)
-        before = self.wait_sim(t + 1.09)
-        after = self.wait_sim(t + 1.6)
+        t = self.schedule_wrench(req, t + 1.1)
+        before = self.wait_sim(t - 0.01)
+        after = self.wait_sim(t + 0.5)
         self.assertGreater(after.pose.pose.position.x - before.pose.pose.position.x, 0.01)
         SimNodeTest.mode = "sine"
         rospy.ServiceProxy("/sim/reset", Empty)()
