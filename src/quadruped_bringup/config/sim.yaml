@@ -47,6 +47,10 @@ servo:
   position_resolution: 4096   # [steps/turn] quantisation of /joint_states position; 0: none
   velocity_resolution: 0.02398 # [rad/s] /joint_states velocity unit (0.229 rpm); 0: none
   velocity_feedforward: false  # add /joint_commands velocity[] to the servo's velocity command
+  # /joint_states effort like Present Current: rounded to 2.69 mA units through the 1.304 N m/A torque constant
+  # (3.51 mN m steps). Off by default: the recorded trial figures were made with the exact ODE joint torque.
+  current_quantisation: false
+  current_noise_std: 0.0       # [current units, 2.69 mA] white noise before rounding (needs current_quantisation)
 
 # --- MPU-9250 in imu_link (REP-145: /imu/data_raw has no orientation) ---
 imu:
@@ -106,7 +110,7 @@ payload:
 
 # --- ground ---
 terrain:
-  type: flat              # flat | slope | bumps | csv
+  type: flat              # flat | slope | bumps | csv | step
   slope_angle: 0.0        # [rad] slope: ground rises along world +x
   size_x: 6.0             # [m] bumps: heightfield extent along x, centred on the origin
   size_y: 6.0             # [m] bumps: extent along y
@@ -115,6 +119,8 @@ terrain:
   wavelength: 0.3         # [m] bumps: lattice spacing (bump size)
   seed: 1                 # bumps: random seed
   csv_file: ""            # csv: heights [m], one row per y sample (first row at -y), columns along x
+  step_height: 0.02       # [m] step: ground height for x >= step_x (0 before); < 0 is a step down; non-zero, |h| <= 0.5
+  step_x: 0.5             # [m] step: the straight edge is the line x = step_x, across the whole width
 
 # --- initial state (also restored by /sim/reset) ---
 initial:

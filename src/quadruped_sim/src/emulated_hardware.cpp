@@ -217,7 +217,7 @@ void EmulatedHardware::apply(Simulator& sim)
 
 void EmulatedHardware::update(const Simulator& sim)
 {
-  link_->setState(sim.jointPositions(), sim.jointVelocities(), sim.jointEfforts());
+  link_->setState(sim.jointPositions(), sim.jointVelocities(), sim.trueJointEfforts());
   if (lc_master_ < 0)
     return;
   // Commands from the bridge (rate, gain) are read and dropped: the emulated firmware runs at 80 SPS, gain 128.

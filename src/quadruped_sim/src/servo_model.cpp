@@ -19,6 +19,9 @@ ServoModel::ServoModel(const ServoConfig& c, const std::vector<JointSpec>& joint
   requireFinite(c.max_torque, "servo/max_torque");
   requireFinite(c.max_velocity, "servo/max_velocity");
   quadruped_common::requireNonNegative(c.velocity_resolution, "servo/velocity_resolution");
+  quadruped_common::requireNonNegative(c.current_noise_std, "servo/current_noise_std");
+  if (c.current_noise_std > 0.0 && !c.current_quantisation)
+    throw std::invalid_argument("servo/current_noise_std > 0 needs servo/current_quantisation: true");
   quadruped_common::requireAtLeast(c.position_resolution, 0, "servo/position_resolution");
   if (c.latency * 1e9 > (kQueue - 2) * static_cast<double>(control_period_ns))
     throw std::invalid_argument("servo/latency exceeds the command queue (" + std::to_string(kQueue - 2) +

@@ -301,6 +301,8 @@ SimConfig SimRos::readConfig(const RobotModel& model)
   req(pnh_, "servo/position_resolution", s.position_resolution);
   req(pnh_, "servo/velocity_resolution", s.velocity_resolution);
   req(pnh_, "servo/velocity_feedforward", s.velocity_feedforward);
+  req(pnh_, "servo/current_quantisation", s.current_quantisation);
+  req(pnh_, "servo/current_noise_std", s.current_noise_std);
 
   ImuConfig& i = c.imu;
   req(pnh_, "imu/gyro_noise_density", i.gyro_noise_density);
@@ -387,6 +389,8 @@ TerrainConfig SimRos::readTerrain()
   req(pnh_, "terrain/wavelength", t.wavelength);
   reqUint(pnh_, "terrain/seed", t.seed);
   req(pnh_, "terrain/csv_file", t.csv_file);
+  req(pnh_, "terrain/step_height", t.step_height);
+  req(pnh_, "terrain/step_x", t.step_x);
   return t;
 }
 

@@ -2,6 +2,7 @@
 
 #include <ode/ode.h>
 #include <quadruped_common/validate.h>
+#include <quadruped_dynamixel/xm430.h>
 
 #include <algorithm>
 #include <cmath>
@@ -63,7 +64,7 @@ struct Simulator::Ode
   dWorldID world = nullptr;
   dSpaceID space = nullptr;
   dJointGroupID contacts = nullptr;
-  dGeomID terrain = nullptr;
+  std::vector<dGeomID> terrain;  // plane, heightfield, or plane + box (step)
   dHeightfieldDataID heightfield = nullptr;
   std::vector<dBodyID> bodies;
   std::vector<dGeomID> geoms;
@@ -148,6 +149,7 @@ Simulator::Simulator(RobotModel model, Terrain terrain, SimConfig config)
   q_meas_.assign(n, 0.0);
   dq_meas_.assign(n, 0.0);
   effort_.assign(n, 0.0);
+  effort_meas_.assign(n, 0.0);
   reset();
 }
 
@@ -207,12 +209,28 @@ void Simulator::buildTerrain()
   switch (terrain_.type())
   {
     case TerrainConfig::Type::kFlat:
-      o.terrain = dCreatePlane(o.space, 0, 0, 1, 0);
+      o.terrain.push_back(dCreatePlane(o.space, 0, 0, 1, 0));
       break;
     case TerrainConfig::Type::kSlope:
     {
       const double a = terrain_.slopeAngle();
-      o.terrain = dCreatePlane(o.space, -std::sin(a), 0, std::cos(a), 0);
+      o.terrain.push_back(dCreatePlane(o.space, -std::sin(a), 0, std::cos(a), 0));
+      break;
+    }
+    case TerrainConfig::Type::kStep:
+    {
+      // The lower level is a plane; the higher side of the edge is a box whose top face is the upper level and
+      // whose bottom reaches below the plane (no gap for a foot to fall into). A box rather than a heightfield:
+      // a sharp vertical edge at exactly x = step_x, independent of any grid resolution.
+      const double h = terrain_.stepHeight();
+      const double low = std::min(0.0, h), high = std::max(0.0, h);
+      constexpr double kLength = 100.0;  // [m] along x and y: far beyond any trial
+      const double thickness = high - low + 1.0;
+      o.terrain.push_back(dCreatePlane(o.space, 0, 0, 1, low));
+      const dGeomID box = dCreateBox(o.space, kLength, kLength, thickness);
+      const double cx = h > 0.0 ? terrain_.stepX() + 0.5 * kLength : terrain_.stepX() - 0.5 * kLength;
+      dGeomSetPosition(box, cx, 0.0, high - 0.5 * thickness);
+      o.terrain.push_back(box);
       break;
     }
     default:
@@ -229,17 +247,21 @@ void Simulator::buildTerrain()
           },
           (g.nx() - 1) * g.resolution(), (g.ny() - 1) * g.resolution(), g.nx(), g.ny(), 1.0, 0.0, 0.05, 0);
       dGeomHeightfieldDataSetBounds(o.heightfield, g.minHeight(), g.maxHeight());
-      o.terrain = dCreateHeightfield(o.space, o.heightfield, 1);
+      const dGeomID hf = dCreateHeightfield(o.space, o.heightfield, 1);
       // ODE heightfields are Y-up: rotate +90 degrees about x so that local y is world z.
       dMatrix3 r;
       dRFromAxisAndAngle(r, 1, 0, 0, M_PI / 2);
-      dGeomSetRotation(o.terrain, r);
-      dGeomSetPosition(o.terrain, 0, 0, 0);
+      dGeomSetRotation(hf, r);
+      dGeomSetPosition(hf, 0, 0, 0);
+      o.terrain.push_back(hf);
       break;
     }
   }
-  dGeomSetCategoryBits(o.terrain, kTerrainCategory);
-  dGeomSetCollideBits(o.terrain, kRobotCategory);
+  for (const dGeomID g : o.terrain)
+  {
+    dGeomSetCategoryBits(g, kTerrainCategory);
+    dGeomSetCollideBits(g, kRobotCategory);
+  }
 }
 
 // base_link's initial pose: at (x, y, yaw), `height` above the highest terrain point under the feet (or the
@@ -588,6 +610,17 @@ void Simulator::sense(double dt)
     const Eigen::Vector3d r = vec(anchor) - com;
     const Eigen::Vector3d tau = vec(fb.t1) - r.cross(vec(fb.f1));
     effort_[i] = tau.dot(vec(axis));
+    effort_meas_[i] = effort_[i];
+    if (config_.servo.current_quantisation)
+    {
+      // Torque -> current units, noise, round (the register is an integer), back to torque.
+      namespace xm = quadruped_dynamixel::xm430;
+      constexpr double kNmPerUnit = xm::kAmpsPerCurrentUnit * xm::kTorqueConstant;
+      double units = effort_[i] / kNmPerUnit;
+      if (config_.servo.current_noise_std > 0.0)
+        units += config_.servo.current_noise_std * std::normal_distribution<double>()(rng_);
+      effort_meas_[i] = kNmPerUnit * std::round(units);
+    }
   }
   // Ground truth of base_link (body 0 sits at its centre of mass).
   const dBodyID base = o.bodies[0];
@@ -632,13 +665,18 @@ double Simulator::probeTerrainHeight(double x, double y) const
   double top = 10.0;
   if (const HeightGrid* g = terrain_.grid())
     top = g->maxHeight() + 1.0;
+  else if (terrain_.type() == TerrainConfig::Type::kStep)
+    top = std::max(0.0, terrain_.stepHeight()) + 10.0;
   const dGeomID ray = dCreateRay(nullptr, 2.0 * top + 20.0);
   dGeomRaySet(ray, x, y, top, 0.0, 0.0, -1.0);
   dContactGeom cg[kMaxContactsPerPair];
-  const int n = dCollide(ray, ode_->terrain, kMaxContactsPerPair, cg, sizeof(dContactGeom));
   double h = NAN;
-  for (int i = 0; i < n; ++i)
-    h = std::isnan(h) ? cg[i].pos[2] : std::max(h, static_cast<double>(cg[i].pos[2]));
+  for (const dGeomID g : ode_->terrain)
+  {
+    const int n = dCollide(ray, g, kMaxContactsPerPair, cg, sizeof(dContactGeom));
+    for (int i = 0; i < n; ++i)
+      h = std::isnan(h) ? cg[i].pos[2] : std::max(h, static_cast<double>(cg[i].pos[2]));
+  }
   dGeomDestroy(ray);
   return h;
 }

@@ -137,7 +137,9 @@ TerrainConfig::Type TerrainConfig::parseType(const std::string& name)
     return Type::kBumps;
   if (name == "csv")
     return Type::kCsv;
-  throw std::invalid_argument("terrain/type: '" + name + "' is not one of flat, slope, bumps, csv");
+  if (name == "step")
+    return Type::kStep;
+  throw std::invalid_argument("terrain/type: '" + name + "' is not one of flat, slope, bumps, csv, step");
 }
 
 Terrain::Terrain(const TerrainConfig& c) : type_(c.type), slope_angle_(c.slope_angle)
@@ -156,6 +158,15 @@ Terrain::Terrain(const TerrainConfig& c) : type_(c.type), slope_angle_(c.slope_a
     case TerrainConfig::Type::kCsv:
       grid_.push_back(HeightGrid::fromCsv(c.csv_file, c.resolution));
       break;
+    case TerrainConfig::Type::kStep:
+      // A zero step would build a box of no thickness; more than 0.5 m is no longer "a step" for this robot.
+      if (!std::isfinite(c.step_height) || c.step_height == 0.0 || std::abs(c.step_height) > 0.5)
+        throw std::invalid_argument("terrain/step_height must be finite, non-zero and within +/-0.5 m");
+      if (!std::isfinite(c.step_x) || std::abs(c.step_x) > 50.0)
+        throw std::invalid_argument("terrain/step_x must be finite and within +/-50 m");
+      step_height_ = c.step_height;
+      step_x_ = c.step_x;
+      break;
   }
 }
 
@@ -173,6 +184,8 @@ double Terrain::height(double x, double y) const
       return 0.0;
     case TerrainConfig::Type::kSlope:
       return x * std::tan(slope_angle_);
+    case TerrainConfig::Type::kStep:
+      return x >= step_x_ ? step_height_ : 0.0;
     default:
       return grid_.front().height(x, y);
   }

@@ -4,6 +4,7 @@
 #include "test_util.h"
 
 #include <gtest/gtest.h>
+#include <quadruped_dynamixel/xm430.h>
 
 #include <cmath>
 #include <numeric>
@@ -645,4 +646,54 @@ TEST(Servo, EffortIsTheMotorTorque)
     EXPECT_NEAR(sim.jointEfforts()[j], law, 0.02) << model().joints()[j].name;
   }
   EXPECT_GT(std::abs(sim.jointEfforts()[model().jointIndex("fr_knee")]), 0.2);
+}
+
+// Present Current: with quantisation the effort is a whole number of current units, within half a unit of
+// the true torque; noise (seeded) moves it by about its std and repeats after reset; defaults leave it exact.
+TEST(Servo, EffortQuantisedToCurrentUnits)
+{
+  namespace xm = quadruped_dynamixel::xm430;
+  const double unit = xm::kAmpsPerCurrentUnit * xm::kTorqueConstant;
+  SimConfig c = standingConfig(model());
+  EXPECT_FALSE(c.servo.current_quantisation);
+  c.servo.current_quantisation = true;
+  Simulator sim(model(), Terrain(TerrainConfig()), c);
+  c.servo.current_noise_std = 3.0;
+  Simulator noisy(model(), Terrain(TerrainConfig()), c);
+  const std::vector<double> cmd = stance(model());
+  double noise_sq = 0.0;
+  int n = 0;
+  std::vector<double> first_run;
+  for (int k = 0; k < 400; ++k)
+  {
+    sim.setCommand(cmd);
+    sim.step();
+    noisy.setCommand(cmd);
+    noisy.step();
+    for (std::size_t j = 0; j < sim.jointCount(); ++j)
+    {
+      const double e = sim.jointEfforts()[j], t = sim.trueJointEfforts()[j];
+      EXPECT_NEAR(e / unit, std::round(e / unit), 1e-9);
+      EXPECT_LE(std::abs(e - t), 0.5 * unit + 1e-12);
+      const double en = noisy.jointEfforts()[j];
+      EXPECT_NEAR(en / unit, std::round(en / unit), 1e-9);
+      noise_sq += (en - noisy.trueJointEfforts()[j]) * (en - noisy.trueJointEfforts()[j]);
+      ++n;
+      first_run.push_back(en);
+    }
+  }
+  const double std_units = std::sqrt(noise_sq / n) / unit;
+  EXPECT_GT(std_units, 2.5);
+  EXPECT_LT(std_units, 3.5);
+  noisy.reset();
+  std::size_t i = 0;
+  for (int k = 0; k < 400; ++k)
+  {
+    noisy.setCommand(cmd);
+    noisy.step();
+    for (std::size_t j = 0; j < noisy.jointCount(); ++j)
+      ASSERT_EQ(noisy.jointEfforts()[j], first_run[i++]);
+  }
+  c.servo.current_quantisation = false;
+  EXPECT_THROW(Simulator bad(model(), Terrain(TerrainConfig()), c), std::invalid_argument);
 }

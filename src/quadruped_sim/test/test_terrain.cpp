@@ -123,3 +123,69 @@ TEST(Terrain, CsvRowsAreYColumnsAreX)
   std::remove(path.c_str());
   EXPECT_THROW(TerrainConfig::parseType("moon"), std::invalid_argument);
 }
+
+TEST(Terrain, StepHeightEitherSideOfTheEdge)
+{
+  TerrainConfig tc;
+  tc.type = TerrainConfig::parseType("step");
+  tc.step_x = 0.4;
+  for (double h : {0.02, -0.02})
+  {
+    tc.step_height = h;
+    const Terrain t(tc);
+    EXPECT_EQ(t.height(0.39, 0.3), 0.0);
+    EXPECT_EQ(t.height(-2.0, -1.0), 0.0);
+    EXPECT_EQ(t.height(0.4, 0.0), h);  // the edge belongs to the far side
+    EXPECT_EQ(t.height(0.41, -0.7), h);
+    EXPECT_EQ(t.height(5.0, 2.0), h);
+  }
+  for (double bad : {0.0, 0.6, -0.6, std::nan(""), HUGE_VAL})
+  {
+    tc.step_height = bad;
+    EXPECT_THROW(Terrain t(tc), std::invalid_argument) << bad;
+  }
+  tc.step_height = 0.02;
+  tc.step_x = std::nan("");
+  EXPECT_THROW(Terrain t(tc), std::invalid_argument);
+}
+
+// The ODE geometry (plane + box) must have its edge where Terrain::height says, for a step up and a step down.
+TEST(Terrain, StepProbeMatchesTheEdge)
+{
+  const RobotModel m = RobotModel::fromUrdf(urdfXml());
+  TerrainConfig tc;
+  tc.type = TerrainConfig::Type::kStep;
+  tc.step_x = 0.5;
+  for (double h : {0.02, -0.03})
+  {
+    tc.step_height = h;
+    Simulator sim(m, Terrain(tc), standingConfig(m));
+    for (double x : {-3.0, -0.5, 0.3, 0.49, 0.51, 0.8, 3.0})
+      for (double y : {-2.0, 0.0, 1.5})
+      {
+        EXPECT_NEAR(sim.probeTerrainHeight(x, y), sim.terrain().height(x, y), 1e-9) << h << " at " << x << ", " << y;
+        EXPECT_NEAR(sim.terrain().height(x, y), x < 0.5 ? 0.0 : h, 1e-12);
+      }
+  }
+}
+
+// A robot placed beyond the edge of a step down stands on the lower plane (z = h), as on flat ground shifted by h.
+TEST(Terrain, StepDownRobotStandsOnTheLowerLevelBeyondTheEdge)
+{
+  const RobotModel m = RobotModel::fromUrdf(urdfXml());
+  TerrainConfig tc;
+  tc.type = TerrainConfig::Type::kStep;
+  tc.step_x = -2.0;  // whole robot beyond the edge
+  tc.step_height = -0.03;
+  SimConfig c = standingConfig(m);
+  Simulator sim(m, Terrain(tc), c);
+  SimConfig flat_c = standingConfig(m);
+  Simulator flat(m, Terrain(TerrainConfig{}), flat_c);
+  for (int i = 0; i < 500; ++i)
+  {
+    sim.step();
+    flat.step();
+  }
+  EXPECT_FALSE(sim.fallen());
+  EXPECT_NEAR(sim.groundTruth().pose.translation().z(), flat.groundTruth().pose.translation().z() - 0.03, 1e-3);
+}

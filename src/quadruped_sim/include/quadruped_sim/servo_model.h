@@ -23,6 +23,10 @@ struct ServoConfig
   int position_resolution = 4096;     // steps per turn in /joint_states (0: no quantisation)
   double velocity_resolution = 0.0;   // [rad/s] /joint_states velocity step (0: none)
   bool velocity_feedforward = false;  // add the commanded velocity to the servo's velocity command
+  // /joint_states effort as the XM430's Present Current reports it: rounded to whole current units (2.69 mA)
+  // through the datasheet torque constant (quadruped_dynamixel/xm430.h), i.e. steps of 3.51 mN m.
+  bool current_quantisation = false;
+  double current_noise_std = 0.0;  // [current units] white noise added before rounding (needs quantisation on)
 };
 
 // One hinge motor row: ODE's dParamVel, dParamFMax and dParamCFM.

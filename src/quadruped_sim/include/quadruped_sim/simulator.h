@@ -162,7 +162,12 @@ public:
   {
     return dq_meas_;
   }
+  // [N m] as Present Current reports it (servo.current_quantisation), else the true value.
   const std::vector<double>& jointEfforts() const
+  {
+    return effort_meas_;
+  }
+  const std::vector<double>& trueJointEfforts() const
   {
     return effort_;
   }
@@ -284,7 +289,7 @@ private:
 
   ServoModel servo_;
   std::vector<double> ext_torque_;
-  std::vector<double> q_true_, q_meas_, dq_meas_, effort_;
+  std::vector<double> q_true_, q_meas_, dq_meas_, effort_, effort_meas_;
   std::int64_t time_ns_ = 0;
   Eigen::Vector3d wrench_force_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d wrench_torque_ = Eigen::Vector3d::Zero();

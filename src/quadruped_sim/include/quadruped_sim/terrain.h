@@ -1,4 +1,4 @@
-// ROS-free terrain: flat ground, a slope, or a height grid (random bumps or a CSV file). The same
+// ROS-free terrain: flat ground, a slope, a straight step, or a height grid (random bumps or a CSV file). The same
 // description builds the ODE geometry (simulator.cpp) and answers height queries (initial placement,
 // penetration checks in tests).
 #pragma once
@@ -73,7 +73,8 @@ struct TerrainConfig
     kFlat,
     kSlope,
     kBumps,
-    kCsv
+    kCsv,
+    kStep
   };
   Type type = Type::kFlat;
   double slope_angle = 0.0;                        // [rad] ground rises along +x: z = x tan(angle)
@@ -84,7 +85,9 @@ struct TerrainConfig
   double wavelength = 0.3;                         // [m] bump spacing (bumps)
   std::uint32_t seed = 1;                          // bumps
   std::string csv_file;                            // csv
-  static Type parseType(const std::string& name);  // flat, slope, bumps, csv; throws otherwise
+  double step_height = 0.02;                       // [m] step: ground height beyond the edge (< 0: a step down)
+  double step_x = 0.5;                             // [m] step: the edge is the line x = step_x
+  static Type parseType(const std::string& name);  // flat, slope, bumps, csv, step; throws otherwise
 };
 
 class Terrain
@@ -102,6 +105,15 @@ public:
   {
     return slope_angle_;
   }
+  // Step: height [m] for x >= stepX() (0 before the edge), edge position along x [m].
+  double stepHeight() const
+  {
+    return step_height_;
+  }
+  double stepX() const
+  {
+    return step_x_;
+  }
   const HeightGrid* grid() const
   {
     return grid_.empty() ? nullptr : &grid_.front();
@@ -111,6 +123,8 @@ public:
 private:
   TerrainConfig::Type type_;
   double slope_angle_ = 0.0;
+  double step_height_ = 0.0;
+  double step_x_ = 0.0;
   std::vector<HeightGrid> grid_;  // zero or one
 };
 }  // namespace quadruped_sim
