@@ -62,7 +62,8 @@ catkin_install_python(PROGRAMS scripts/demo_walk.py scripts/teleop_key.py
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_gait_core test/test_main.cpp test/test_command_heading.cpp test/test_command_schedule.cpp
-                   test/test_foot_trajectory.cpp test/test_gait_controller.cpp test/test_phase_generator.cpp)
+                   test/test_foot_trajectory.cpp test/test_gait_controller.cpp test/test_phase_generator.cpp
+                   test/test_touchdown.cpp)
   target_compile_options(test_gait_core PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(test_gait_core ${PROJECT_NAME}_core)
 endif()

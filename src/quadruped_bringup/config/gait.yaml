@@ -49,6 +49,16 @@ attitude:
   reference_time: 1.0      # [s] time constant of the reference attitude (a steady slope is kept)
   max_offset: 0.015        # [m] limit of each foot's dz
 
+# --- touchdown detection from the measured joint torques (README "Touchdown detection") -------------
+# Load of a foot = vertical (base_link z) ground reaction -J^-T tau of its leg, from /joint_states effort.
+touchdown:
+  enable: false            # off: the feet follow the plan (paper eqs. 4-9) whatever the torques say
+  load_threshold: 4.0      # [N] load counted as contact; a swing foot loaded above it in the second half of its
+                           # swing stops there and stands (early touchdown: ground higher than planned)
+  max_extra_reach: 0.03    # [m] a foot unloaded at its planned touchdown keeps descending, at most this much
+                           # (checked against the IK workspace at start); 0: no search
+  extend_speed: 0.2        # [m/s] descent rate of that search
+
 # --- identical runs in the simulator (README "Identical runs") ------------------------------------
 lockstep: false            # true in the simulator's lockstep (sim.launch sets it): each /joint_states waits
                            # (held, not blocking) for the /imu/data of the same stamp; off on the robot

@@ -1,6 +1,7 @@
 #include "quadruped_estimation/leg_odometry.h"
 
 #include <quadruped_common/validate.h>
+#include <quadruped_ik/leg_statics.h>
 
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -368,8 +369,7 @@ LegResult LegOdometry::addLegs(double t, const LegInput& in)
       Eigen::Vector3d p;
       Eigen::Matrix3d J;
       m.kinematics(i, in.q[i], p, J);
-      // Statics: tau = J^T f_env (force the foot exerts); the ground pushes back with -f_env.
-      const Eigen::Vector3d f_b = -J.transpose().fullPivLu().solve(in.effort[i]);
+      const Eigen::Vector3d f_b = quadruped_ik::groundReaction(J, in.effort[i]);
       m.force[i] = (m.q_wb * f_b).z();
       if (m.c.contact_force_min > 0.0 && !(m.force[i] >= m.c.contact_force_min))
       {

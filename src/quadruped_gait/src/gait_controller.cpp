@@ -2,9 +2,11 @@
 
 #include <quadruped_common/angles.h>
 #include <quadruped_common/validate.h>
+#include <quadruped_ik/leg_statics.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -66,6 +68,9 @@ void validateParams(const GaitParams& p)
   requireNonNegative(p.attitude_gain, "attitude_gain");
   requirePositive(p.attitude_reference_time, "attitude_reference_time");
   requireNonNegative(p.attitude_max_offset, "attitude_max_offset");
+  requirePositive(p.touchdown.load_threshold, "touchdown/load_threshold");
+  requireNonNegative(p.touchdown.max_extra_reach, "touchdown/max_extra_reach");
+  requirePositive(p.touchdown.extend_speed, "touchdown/extend_speed");
 }
 
 const char* modeName(Mode mode)
@@ -100,6 +105,7 @@ GaitController::GaitController(const GaitParams& params, ForwardKinematics fk)
     body_height_(params.body_height),
     body_height_target_(params.body_height)
 {
+  loads_.fill(std::numeric_limits<double>::quiet_NaN());
 }
 
 bool GaitController::setCommand(double t, double vx, double vy, double wz)
@@ -277,6 +283,8 @@ void GaitController::startInterpolation(double t, Mode mode, const LegJoints* me
   for (Leg& l : legs_)
   {
     l.in_stance = true;
+    l.contact = false;
+    l.searching = false;
   }
 }
 
@@ -284,7 +292,10 @@ bool GaitController::atNominal() const
 {
   for (std::size_t i = 0; i < kLegs; ++i)
   {
-    if (!legs_[i].in_stance || (legs_[i].p - nominalFoot(i)).norm() > 1e-6)
+    // A foot holding a detected contact is at its nominal x, y on the ground it found.
+    Eigen::Vector3d goal = nominalFoot(i);
+    goal.z() += touchdownOffset(i);
+    if (!legs_[i].in_stance || (legs_[i].p - goal).norm() > 1e-6)
     {
       return false;
     }
@@ -309,20 +320,45 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
   {
     Leg& leg = legs_[i];
     const Eigen::Vector3d nominal = nominalFoot(i);
+    const TouchdownParams& td = params_.touchdown;
     if (phase_.inStance(i))
     {
-      if (!leg.in_stance)
+      if (!leg.in_stance && leg.contact)
+      {
+        leg.in_stance = true;  // touched down early: already standing where it landed
+        leg.p = stanceStep(leg.p, v, w, dt);
+      }
+      else if (!leg.in_stance)
       {
         // Touchdown: start from the planned touchdown point, moved by the part of this cycle
         // already spent in stance.
         leg.in_stance = true;
         leg.p = stanceStep(touchdownPoint(nominal, v, w, half_stance), v, w, phase_.legPhase(i) * phase_.period());
+        if (td.enable && td.max_extra_reach > 0.0 && std::isfinite(loads_[i]) && !loaded(i))
+        {
+          // No ground where planned: search below it.
+          leg.searching = true;
+          leg.hold_z = nominal.z();
+          ++late_touchdowns_;
+        }
       }
       else
       {
         leg.p = stanceStep(leg.p, v, w, dt);  // eq. (9)
       }
-      leg.p.z() = nominal.z();
+      if (leg.searching)
+      {
+        if (loaded(i))
+        {
+          leg.searching = false;
+          leg.contact = true;
+        }
+        else
+        {
+          leg.hold_z = std::max(nominal.z() - td.max_extra_reach, leg.hold_z - td.extend_speed * dt);
+        }
+      }
+      leg.p.z() = (leg.contact || leg.searching) ? leg.hold_z : nominal.z();
       continue;
     }
     const double s = phase_.swingPhase(i);
@@ -332,6 +368,14 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
       leg.in_stance = false;
       leg.p0 = params_.liftoff_from_measured ? measuredFoot(i, measured, leg.p) : leg.p;
       leg.entry = s;  // > 0 only right after a change of gait put the leg mid-swing
+      leg.contact = false;
+      leg.searching = false;
+    }
+    if (leg.contact)
+    {
+      leg.p = stanceStep(leg.p, v, w, dt);  // early stance: the foot stays where it touched the ground
+      leg.p.z() = leg.hold_z;
+      continue;
     }
     const double remaining = 1.0 - leg.entry;
     SwingPlan& plan = leg.plan;
@@ -342,7 +386,59 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
     plan.duration = phase_.swingDuration() * remaining;
     plan.ground_z = params_.touchdown_at_liftoff_height ? leg.p0.z() : nominal.z();
     plan.step_height = step_height_;
-    leg.p = swingPosition(plan, remaining > 1e-9 ? (s - leg.entry) / remaining : 1.0);
+    const double progress = remaining > 1e-9 ? (s - leg.entry) / remaining : 1.0;
+    if (td.enable && progress >= 0.5 && loaded(i))
+    {
+      // Loaded in the second half of the swing: the ground is here, stop descending and stand.
+      leg.contact = true;
+      leg.hold_z = leg.p.z();
+      ++early_touchdowns_;
+      leg.p = stanceStep(leg.p, v, w, dt);
+      continue;
+    }
+    leg.p = swingPosition(plan, progress);
+  }
+}
+
+double GaitController::touchdownOffset(std::size_t leg) const
+{
+  const Leg& l = legs_.at(leg);
+  return (l.contact || l.searching) ? l.hold_z - nominalFoot(leg).z() : 0.0;
+}
+
+bool GaitController::loaded(std::size_t leg) const
+{
+  return loads_[leg] > params_.touchdown.load_threshold;  // false for NaN
+}
+
+void GaitController::updateLoads(const LegJoints* measured, const LegJoints* effort)
+{
+  loads_.fill(std::numeric_limits<double>::quiet_NaN());
+  if (measured == nullptr || effort == nullptr || !fk_)
+    return;
+  constexpr double kH = 1e-6;  // [rad] central differences of the FK: J to ~1e-10 relative
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    const Eigen::Vector3d& q = (*measured)[i];
+    const Eigen::Vector3d& tau = (*effort)[i];
+    if (!q.allFinite() || !tau.allFinite())
+      continue;
+    try
+    {
+      Eigen::Matrix3d J;
+      for (int j = 0; j < 3; ++j)
+      {
+        Eigen::Vector3d dq = Eigen::Vector3d::Zero();
+        dq[j] = kH;
+        J.col(j) = (fk_(i, q + dq) - fk_(i, q - dq)) / (2.0 * kH);
+      }
+      const double f = quadruped_ik::groundReaction(J, tau).z();
+      loads_[i] = std::isfinite(f) ? f : std::numeric_limits<double>::quiet_NaN();
+    }
+    catch (const std::invalid_argument&)
+    {
+      // FK refused the angles: load unknown this cycle.
+    }
   }
 }
 
@@ -376,6 +472,8 @@ void GaitController::holdFeet(bool sat)
   for (std::size_t i = 0; i < kLegs; ++i)
   {
     legs_[i].p = sat ? sitFoot(i) : nominalFoot(i);
+    if (!sat)
+      legs_[i].p.z() += touchdownOffset(i);  // standing on the ground the feet found
     legs_[i].in_stance = true;
   }
 }
@@ -473,7 +571,7 @@ Eigen::Vector3d GaitController::servoLagOffset(std::size_t leg, double dt) const
   return params_.servo_lag_compensation * (legs_[leg].p - planned_prev_[leg]) / dt;
 }
 
-std::optional<FootTargets> GaitController::update(double t, const LegJoints* measured)
+std::optional<FootTargets> GaitController::update(double t, const LegJoints* measured, const LegJoints* effort)
 {
   if (!std::isfinite(t))
     throw std::invalid_argument("gait update: time is not finite");
@@ -485,6 +583,8 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
     startInterpolation(t, Mode::kStandingUp, measured);
   }
   const double dt = advanceClock(t);
+  if (params_.touchdown.enable)
+    updateLoads(measured, effort);
   stepMode(t, dt, measured);
   const bool moving = mode_ == Mode::kWalking || mode_ == Mode::kStopping;
   if (!moving)
@@ -502,7 +602,7 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
     attitude_dz_[i] = damp ? attitudeDampingOffset(legs_[i].p) : 0.0;
     out.position[i].z() += attitude_dz_[i];
     planned_prev_[i] = legs_[i].p;
-    out.in_stance[i] = legs_[i].in_stance;
+    out.in_stance[i] = legs_[i].in_stance || legs_[i].contact;
     out.phase[i] = phase_.legPhase(i);
   }
   have_planned_prev_ = true;

@@ -114,6 +114,10 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.attitude_gain = required<double>(pnh, "attitude/gain");
   p.attitude_reference_time = required<double>(pnh, "attitude/reference_time");
   p.attitude_max_offset = required<double>(pnh, "attitude/max_offset");
+  p.touchdown.enable = required<bool>(pnh, "touchdown/enable");
+  p.touchdown.load_threshold = required<double>(pnh, "touchdown/load_threshold");
+  p.touchdown.max_extra_reach = required<double>(pnh, "touchdown/max_extra_reach");
+  p.touchdown.extend_speed = required<double>(pnh, "touchdown/extend_speed");
 
   // Nominal stance x, y: FK of the nominal joint angles (quadruped_description/config/nominal_stance.yaml).
   const auto stance = required<std::map<std::string, double>>(pnh, "nominal_stance");
@@ -134,6 +138,19 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   catch (const std::invalid_argument& e)
   {
     throw std::runtime_error(std::string("bad gait parameters: ") + e.what());
+  }
+  if (p.touchdown.enable && p.touchdown.max_extra_reach > 0.0)
+  {
+    // The deepest search target, below every nominal stance foot, must be inside the IK workspace.
+    for (std::size_t i = 0; i < kLegs; ++i)
+    {
+      const Eigen::Vector3d deepest(p.nominal_xy[i].x(), p.nominal_xy[i].y(),
+                                    -(p.body_height - p.foot_radius) - p.touchdown.max_extra_reach);
+      Eigen::Vector3d q = kinematics.midRange(i);
+      if (!kinematics.inverse(i, deepest, q).reached)
+        throw std::runtime_error("parameter " + pnh.resolveName("touchdown/max_extra_reach") + ": the nominal " +
+                                 quadruped_ik::kLegNames[i] + " foot lowered by it is out of the leg's reach");
+    }
   }
   return p;
 }
@@ -268,6 +285,17 @@ bool GaitRos::extractJoints(const sensor_msgs::JointState& msg, LegJoints& joint
   return true;
 }
 
+bool GaitRos::extractEffort(const sensor_msgs::JointState& msg, LegJoints& effort)
+{
+  // Called after extractJoints() on the same message: the index already matches msg.name.
+  if (!joint_index_.gather(msg.effort, joint_buffer_))
+    return false;
+  for (std::size_t i = 0; i < kLegs; ++i)
+    for (std::size_t j = 0; j < quadruped_ik::kJointsPerLeg; ++j)
+      effort[i][static_cast<int>(j)] = joint_buffer_[i * quadruped_ik::kJointsPerLeg + j];
+  return true;
+}
+
 void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
 {
   // A zero stamp means "now", except in lockstep: there it is the simulator's t = 0 (after /sim/reset), and taking
@@ -343,7 +371,11 @@ bool GaitRos::runCycle(const sensor_msgs::JointState& msg, const ros::Time& stam
     }
     gait_->setCommand(c.stamp, c.vx, c.vy, c.wz);  // finite: checked by the schedule; its timeout counts from c.stamp
   }
-  const std::optional<FootTargets> targets = gait_->update(last_t_, complete ? &joints : nullptr);
+  // Joint torques for the touchdown detection (when on): the same name order; a short effort[] means none.
+  LegJoints effort;
+  const bool have_effort = complete && gait_->params().touchdown.enable && extractEffort(msg, effort);
+  const std::optional<FootTargets> targets =
+      gait_->update(last_t_, complete ? &joints : nullptr, have_effort ? &effort : nullptr);
   if (!targets)
   {
     return false;
@@ -758,6 +790,9 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("cmd_vel_stamped rejected", schedule_.rejected());
   stat.add("cmd_vel_stamped pending", schedule_.pending());
   stat.add("restarts (stamp jumped back)", restarts_);
+  stat.add("touchdown detection", gait_->params().touchdown.enable);
+  stat.add("early touchdowns (loaded in swing)", gait_->earlyTouchdowns());
+  stat.add("late touchdowns (searched below the plan)", gait_->lateTouchdowns());
   stat.add("heading correction active", gait_->heading().active());
   stat.add("heading [rad]", gait_->heading().theta());
   stat.add("heading ref [rad]", gait_->heading().thetaRef());

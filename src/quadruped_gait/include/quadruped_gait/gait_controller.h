@@ -22,6 +22,20 @@ namespace quadruped_gait
 using ForwardKinematics = std::function<Eigen::Vector3d(std::size_t leg, const Eigen::Vector3d& q)>;
 using LegJoints = std::array<Eigen::Vector3d, kLegs>;
 
+// Touchdown detection from the measured joint torques (off by default). The load of a foot is the vertical
+// (base_link z) ground reaction -J^-T tau of its leg, J from the FK. A swing foot loaded above load_threshold
+// in the second half of its swing stops descending there and holds that height, on the ground, until its
+// next lift-off (an early stance: the ground is higher than planned). A foot that reaches its planned
+// touchdown without load keeps descending at extend_speed, at most max_extra_reach below the plan, until
+// loaded, and holds the height reached (the ground is lower than planned).
+struct TouchdownParams
+{
+  bool enable = false;
+  double load_threshold = 4.0;   // [N] vertical ground reaction that counts as contact
+  double max_extra_reach = 0.0;  // [m] how far below the planned touchdown a foot may search; 0: no search
+  double extend_speed = 0.2;     // [m/s] descent of a foot searching for the ground
+};
+
 struct GaitParams
 {
   double period = 0.0;                              // T [s]
@@ -58,6 +72,7 @@ struct GaitParams
   double attitude_gain = 0.0;            // [-] 1 = cancel the measured deviation geometrically
   double attitude_reference_time = 1.0;  // [s] time constant of the reference (terrain) attitude
   double attitude_max_offset = 0.0;      // [m] limit of dz_i
+  TouchdownParams touchdown;
 };
 // Throws std::invalid_argument naming the bad parameter.
 void validateParams(const GaitParams& params);
@@ -91,8 +106,10 @@ public:
   bool setImuOrientation(double t, double qw, double qx, double qy, double qz);
 
   // One control cycle at time t. `measured`: joint angles of this cycle (nullptr if unknown; then
-  // lift-off uses the last target instead of FK). Returns nullopt only while no joints were ever seen.
-  std::optional<FootTargets> update(double t, const LegJoints* measured);
+  // lift-off uses the last target instead of FK). `effort`: joint torques [N m] of this cycle, same order
+  // (nullptr if unknown: touchdown detection then plans as if it were off). Returns nullopt only while no
+  // joints were ever seen.
+  std::optional<FootTargets> update(double t, const LegJoints* measured, const LegJoints* effort = nullptr);
 
   // Services. Return false with a reason when the request cannot be honoured now.
   bool requestSitDown(std::string& reason);
@@ -178,6 +195,22 @@ public:
   {
     return targets_;
   }
+  // Vertical ground reaction [N] of each foot in the last cycle (NaN without joints and torques).
+  const std::array<double, kLegs>& footLoads() const
+  {
+    return loads_;
+  }
+  // Touchdown detection counters since construction: early (loaded in swing), late (searched below the plan).
+  std::size_t earlyTouchdowns() const
+  {
+    return early_touchdowns_;
+  }
+  std::size_t lateTouchdowns() const
+  {
+    return late_touchdowns_;
+  }
+  // Height offset [m] of each foot's held contact from the planned stance height (0 without detection).
+  double touchdownOffset(std::size_t leg) const;
 
 private:
   struct Leg
@@ -187,6 +220,10 @@ private:
     Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
     double entry = 0.0;  // swing phase at which this swing began (> 0 after a gait change)
     SwingPlan plan;
+    // Touchdown detection: contact found, the foot height held [m] until lift-off; still searching downwards.
+    bool contact = false;
+    double hold_z = 0.0;
+    bool searching = false;
   };
 
   void startInterpolation(double t, Mode mode, const LegJoints* measured);
@@ -202,6 +239,8 @@ private:
   bool updateAttitudeReference(double t, double dt);                 // true: apply attitude damping this cycle
   double attitudeDampingOffset(const Eigen::Vector3d& p) const;      // dz of a foot at p [m]
   Eigen::Vector3d servoLagOffset(std::size_t leg, double dt) const;  // tau dp/dt [m]
+  void updateLoads(const LegJoints* measured, const LegJoints* effort);
+  bool loaded(std::size_t leg) const;  // load above the threshold (false when unknown)
 
   GaitParams params_;
   ForwardKinematics fk_;
@@ -234,5 +273,8 @@ private:
   bool sit_requested_ = false;
   bool stand_requested_ = false;
   std::optional<FootTargets> targets_;
+  std::array<double, kLegs> loads_{};
+  std::size_t early_touchdowns_ = 0;
+  std::size_t late_touchdowns_ = 0;
 };
 }  // namespace quadruped_gait

@@ -72,6 +72,7 @@ private:
   void reconfigure(GaitConfig& config, uint32_t level);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   bool extractJoints(const sensor_msgs::JointState& msg, LegJoints& joints);
+  bool extractEffort(const sensor_msgs::JointState& msg, LegJoints& effort);
   // One cycle's messages: built under the lock, published after it (publishing can block on slow links).
   struct CycleMessages
   {
