@@ -53,6 +53,10 @@ if(CATKIN_ENABLE_TESTING)
           stand_still turn_left_05 turn_right_05 walk_gait_005 pace_010)
     add_rostest(test/sim_${trial}.test)
   endforeach()
+  # Trot 0.10 m/s across a 2 cm step up / down with touchdown detection on (issue 13; identical in three runs).
+  foreach(trial step_up_2cm step_down_2cm)
+    add_rostest(test/sim_${trial}.test)
+  endforeach()
   # Simulator trials with the attitude filter in the loop (sim + ik + gait + attitude_node, lockstep).
   foreach(trial attitude_accuracy fig7_correction_off fig7_correction_on)
     add_rostest(test/sim_${trial}.test)

@@ -58,6 +58,9 @@ touchdown:
   max_extra_reach: 0.03    # [m] a foot unloaded at its planned touchdown keeps descending, at most this much
                            # (checked against the IK workspace at start); 0: no search
   extend_speed: 0.2        # [m/s] descent rate of that search
+  return_rate: 0.05        # [m/s] a held foot height returns to the planned stance height while the foot stands
+                           # (the body regains its height over the new ground; without it the servo sag ratchets
+                           # the body down at every touchdown); 0: held as found
 
 # --- identical runs in the simulator (README "Identical runs") ------------------------------------
 lockstep: false            # true in the simulator's lockstep (sim.launch sets it): each /joint_states waits

@@ -71,6 +71,7 @@ void validateParams(const GaitParams& p)
   requirePositive(p.touchdown.load_threshold, "touchdown/load_threshold");
   requireNonNegative(p.touchdown.max_extra_reach, "touchdown/max_extra_reach");
   requirePositive(p.touchdown.extend_speed, "touchdown/extend_speed");
+  requireNonNegative(p.touchdown.return_rate, "touchdown/return_rate");
 }
 
 const char* modeName(Mode mode)
@@ -358,6 +359,10 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
           leg.hold_z = std::max(nominal.z() - td.max_extra_reach, leg.hold_z - td.extend_speed * dt);
         }
       }
+      else if (leg.contact)
+      {
+        leg.hold_z = returnToPlan(leg.hold_z, nominal.z(), dt);
+      }
       leg.p.z() = (leg.contact || leg.searching) ? leg.hold_z : nominal.z();
       continue;
     }
@@ -374,6 +379,7 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
     if (leg.contact)
     {
       leg.p = stanceStep(leg.p, v, w, dt);  // early stance: the foot stays where it touched the ground
+      leg.hold_z = returnToPlan(leg.hold_z, nominal.z(), dt);
       leg.p.z() = leg.hold_z;
       continue;
     }
@@ -398,6 +404,12 @@ void GaitController::walkStep(double t, double dt, const LegJoints* measured, bo
     }
     leg.p = swingPosition(plan, progress);
   }
+}
+
+double GaitController::returnToPlan(double z, double planned, double dt) const
+{
+  const double step = params_.touchdown.return_rate * dt;
+  return z + std::clamp(planned - z, -step, step);
 }
 
 double GaitController::touchdownOffset(std::size_t leg) const

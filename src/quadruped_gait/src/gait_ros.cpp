@@ -118,6 +118,7 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.touchdown.load_threshold = required<double>(pnh, "touchdown/load_threshold");
   p.touchdown.max_extra_reach = required<double>(pnh, "touchdown/max_extra_reach");
   p.touchdown.extend_speed = required<double>(pnh, "touchdown/extend_speed");
+  p.touchdown.return_rate = required<double>(pnh, "touchdown/return_rate");
 
   // Nominal stance x, y: FK of the nominal joint angles (quadruped_description/config/nominal_stance.yaml).
   const auto stance = required<std::map<std::string, double>>(pnh, "nominal_stance");

@@ -20,6 +20,8 @@ Parameters (private):
   asserted within its margin: expect_v_along, expect_v_across [m/s] (margin_v, default 0.003 m/s),
   expect_yaw_rate [rad/s] (margin_yaw_rate, default 0.01 rad/s), expect_drift [m] (margin_drift,
   default 0.003 m).
+  min_final_x     [m] optional: base_link world x at the end of the window must reach it (e.g. past a step's
+                  edge); not checked by default
 Prints the measured figures (they end up in the test log).
 """
 import math
@@ -124,9 +126,14 @@ class SimWalk(unittest.TestCase):
                   math.degrees(max_tilt), len(window), self.fallen))
 
         print("fallbacks (cumulative since start): %s" % d.fallback_report())
+        min_final_x = rospy.get_param("~min_final_x", None)
+        if min_final_x is not None:
+            print("RESULT final_x=%.4f (needed %.4f)" % (x1, min_final_x))
         self.assertGreaterEqual(dt, duration - 0.01)
         self.assertFalse(self.fallen, "the robot fell")
         self.assertLess(max_tilt, math.radians(30.0), "body tilted too far")
+        if min_final_x is not None:
+            self.assertGreaterEqual(x1, min_final_x, "final x %.4f m, needed %.4f m" % (x1, min_final_x))
         self.check_expected("v_along", along / dt)
         self.check_expected("v_across", across / dt)
         self.check_expected("yaw_rate", yaw_total / dt)

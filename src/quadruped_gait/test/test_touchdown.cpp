@@ -32,6 +32,7 @@ GaitParams touchdownParams(bool enable)
   p.touchdown.load_threshold = 4.0;
   p.touchdown.max_extra_reach = 0.03;
   p.touchdown.extend_speed = 0.2;
+  p.touchdown.return_rate = 0.0;  // held as found (TouchdownReturn tests the return)
   return p;
 }
 
@@ -204,9 +205,36 @@ TEST(Touchdown, MissingGroundIsSearchedUpToMaxExtraReach)
   }
 }
 
+// With return_rate the held height of a foot on higher ground moves back to the plan while it stands (the body
+// rises over the step), at return_rate per second and never past the plan.
+TEST(Touchdown, HeldHeightReturnsToThePlanAtReturnRate)
+{
+  GaitParams p = touchdownParams(true);
+  p.touchdown.return_rate = 0.05;
+  TerrainLoop l(p);
+  l.run(1.5, 0.0);
+  const double nominal_z = l.gait.nominalFoot(0).z();
+  l.ground[0] = nominal_z + 0.02;
+  double prev_off = 0.0;
+  int returning = 0;
+  for (int k = 0; k < static_cast<int>(2.0 / kDt); ++k)
+  {
+    l.step(0.1);
+    const double off = l.gait.touchdownOffset(0);
+    if (off > 0.0 && prev_off > 0.0 && off < prev_off)
+    {
+      EXPECT_NEAR(prev_off - off, 0.05 * kDt, 1e-9);
+      ++returning;
+    }
+    EXPECT_GE(off, 0.0);
+    prev_off = off;
+  }
+  EXPECT_GT(returning, 50);
+}
+
 TEST(Touchdown, RejectsBadParameters)
 {
-  for (int k = 0; k < 3; ++k)
+  for (int k = 0; k < 4; ++k)
   {
     GaitParams p = touchdownParams(true);
     if (k == 0)
@@ -215,6 +243,8 @@ TEST(Touchdown, RejectsBadParameters)
       p.touchdown.max_extra_reach = -0.01;
     if (k == 2)
       p.touchdown.extend_speed = std::numeric_limits<double>::quiet_NaN();
+    if (k == 3)
+      p.touchdown.return_rate = -0.01;
     EXPECT_THROW(GaitController(p, test::identityFk()), std::invalid_argument) << k;
   }
 }

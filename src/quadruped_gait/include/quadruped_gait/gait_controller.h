@@ -27,13 +27,17 @@ using LegJoints = std::array<Eigen::Vector3d, kLegs>;
 // in the second half of its swing stops descending there and holds that height, on the ground, until its
 // next lift-off (an early stance: the ground is higher than planned). A foot that reaches its planned
 // touchdown without load keeps descending at extend_speed, at most max_extra_reach below the plan, until
-// loaded, and holds the height reached (the ground is lower than planned).
+// loaded, and holds the height reached (the ground is lower than planned). A held height returns to the
+// planned one at return_rate while the foot stands: the body regains its height over the new ground level,
+// and the servo sag (stance feet give a little, so the ground looks a few mm higher at every touchdown) cannot
+// ratchet the body down step after step (measured in the simulator with return_rate 0: body 6 cm low).
 struct TouchdownParams
 {
   bool enable = false;
   double load_threshold = 4.0;   // [N] vertical ground reaction that counts as contact
   double max_extra_reach = 0.0;  // [m] how far below the planned touchdown a foot may search; 0: no search
   double extend_speed = 0.2;     // [m/s] descent of a foot searching for the ground
+  double return_rate = 0.05;     // [m/s] a held foot height moves back to the planned one; 0: held as found
 };
 
 struct GaitParams
@@ -240,7 +244,8 @@ private:
   double attitudeDampingOffset(const Eigen::Vector3d& p) const;      // dz of a foot at p [m]
   Eigen::Vector3d servoLagOffset(std::size_t leg, double dt) const;  // tau dp/dt [m]
   void updateLoads(const LegJoints* measured, const LegJoints* effort);
-  bool loaded(std::size_t leg) const;  // load above the threshold (false when unknown)
+  bool loaded(std::size_t leg) const;                              // load above the threshold (false when unknown)
+  double returnToPlan(double z, double planned, double dt) const;  // held height one cycle closer to the plan
 
   GaitParams params_;
   ForwardKinematics fk_;
