@@ -48,8 +48,9 @@ servo:
   velocity_resolution: 0.02398 # [rad/s] /joint_states velocity unit (0.229 rpm); 0: none
   velocity_feedforward: false  # add /joint_commands velocity[] to the servo's velocity command
   # /joint_states effort like Present Current: rounded to 2.69 mA units through the 1.304 N m/A torque constant
-  # (3.51 mN m steps). Off by default: the recorded trial figures were made with the exact ODE joint torque.
-  current_quantisation: false
+  # (3.51 mN m steps), as the real servo reports it. Only the leg odometry reads effort with the defaults: its
+  # trials moved by at most 0.0001 in the drift ratio (quadruped_sim README "Effort like Present Current").
+  current_quantisation: true
   current_noise_std: 0.0       # [current units, 2.69 mA] white noise before rounding (needs current_quantisation)
 
 # --- MPU-9250 in imu_link (REP-145: /imu/data_raw has no orientation) ---

@@ -14,6 +14,7 @@
   <arg name="max_heading_error" default="0.05" doc="leg odometry: largest heading change error allowed [rad]"/>
   <arg name="time_limit" default="600.0"/>
   <arg name="bag" default="" doc="record the trial's topics to this bag file (debugging)"/>
+  <arg name="sim_overrides" default="" doc="optional YAML of sim_node parameters over sim.yaml"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="0.0"/>
@@ -26,6 +27,7 @@
     <param name="sim_node/terrain/csv_file" value="$(find quadruped_bringup)/test/data/rough_slope.csv"/>
     <param name="sim_node/terrain/resolution" value="0.02"/>
   </group>
+  <rosparam command="load" ns="sim_node" file="$(arg sim_overrides)" if="$(eval sim_overrides != '')"/>
   <include file="$(find quadruped_bringup)/launch/estimation.launch">
     <arg name="odometry" value="legs"/>
     <arg name="odom_topic" value="odom_legs"/>
