@@ -353,6 +353,23 @@ class GaitNodeTest(unittest.TestCase):
         self.assertIn("heading_gain", output)
         self.assertIn("missing", output)
 
+    def test_4_touchdown_search_beyond_reach_refuses_to_start(self):
+        # Touchdown detection on with a search depth the legs cannot reach: the node must exit and say which
+        # parameter (the trials start it with gait.yaml's 0.03 m: the accepted case).
+        name = "gait_touchdown_reach"
+        with open(rospy.get_param("~gait_config")) as f:
+            params = yaml.safe_load(f)
+        params["touchdown"]["enable"] = True
+        params["touchdown"]["max_extra_reach"] = 0.5
+        params["nominal_stance"] = self.stance
+        rospy.set_param("/" + name, params)
+        proc = subprocess.run(["rosrun", "quadruped_gait", "gait_node", "__name:=" + name],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=60)
+        output = proc.stdout.decode(errors="replace")
+        self.assertNotEqual(proc.returncode, 0, output)
+        self.assertIn("touchdown/max_extra_reach", output)
+        self.assertIn("out of the leg's reach", output)
+
 
 if __name__ == "__main__":
     rostest.rosrun("quadruped_gait", "gait_node_interface", GaitNodeTest)
