@@ -48,9 +48,10 @@ servo:
   velocity_resolution: 0.02398 # [rad/s] /joint_states velocity unit (0.229 rpm); 0: none
   velocity_feedforward: false  # add /joint_commands velocity[] to the servo's velocity command
   # /joint_states effort like Present Current: rounded to 2.69 mA units through the 1.304 N m/A torque constant
-  # (3.51 mN m steps), as the real servo reports it. Only the leg odometry reads effort with the defaults: its
-  # trials moved by at most 0.0001 in the drift ratio (quadruped_sim README "Effort like Present Current").
-  current_quantisation: true
+  # (3.51 mN m steps), as the real servo reports it. Off by default (no change of the default behaviour): with it
+  # the leg odometry trials move by at most 0.0001 in the drift ratio (quadruped_sim README "Effort like Present
+  # Current"); test/current_quantised.yaml turns it on.
+  current_quantisation: false
   current_noise_std: 0.0       # [current units, 2.69 mA] white noise before rounding (needs current_quantisation)
 
 # --- MPU-9250 in imu_link (REP-145: /imu/data_raw has no orientation) ---
