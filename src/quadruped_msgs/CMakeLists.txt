@@ -4,7 +4,7 @@ project(quadruped_msgs)
 find_package(catkin REQUIRED COMPONENTS geometry_msgs message_generation std_msgs)
 
 add_message_files(FILES FootTargets.msg GaitState.msg)
-add_service_files(FILES ApplyWrench.srv)
+add_service_files(FILES ApplyWrench.srv ScheduleCommands.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(CATKIN_DEPENDS geometry_msgs message_runtime std_msgs)

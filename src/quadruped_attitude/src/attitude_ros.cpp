@@ -198,8 +198,10 @@ void AttitudeRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
       return;
     case UpdateResult::kReset:
       ROS_WARN("attitude filter: time jumped backwards by %.3f s: filter reset", last - t);
+      publishWithoutOrientation(*msg);
       return;
     case UpdateResult::kInitialising:
+      publishWithoutOrientation(*msg);
       return;
     case UpdateResult::kInitialised:
       ROS_INFO("attitude filter initialised: roll %.2f pitch %.2f yaw %.2f deg",
@@ -235,6 +237,22 @@ void AttitudeRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
   pub_.publish(out);
   pub_diag_->tick(out.header.stamp);
   ++published_;
+}
+
+void AttitudeRos::publishWithoutOrientation(const sensor_msgs::Imu& in)
+{
+  sensor_msgs::Imu out = in;  // rate and acceleration as measured (no bias estimate yet)
+  if (!frame_id_.empty())
+  {
+    out.header.frame_id = frame_id_;
+  }
+  out.orientation.w = 1.0;
+  out.orientation.x = out.orientation.y = out.orientation.z = 0.0;
+  out.orientation_covariance.fill(0.0);
+  out.orientation_covariance[0] = -1.0;
+  pub_.publish(out);
+  pub_diag_->tick(out.header.stamp);
+  ++published_without_orientation_;
 }
 
 void AttitudeRos::magCallback(const sensor_msgs::MagneticField::ConstPtr& msg)
@@ -313,6 +331,7 @@ void AttitudeRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("resets (time jumped backwards)", s.resets);
   stat.add("gaps", s.gaps);
   stat.add("published", published_);
+  stat.add("published without orientation (starting)", published_without_orientation_);
   stat.add("unknown parameters (ignored)", unknown_params_);
 }
 

@@ -26,6 +26,7 @@ class AttitudeNodeTest(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
         self.out = []
+        self.fed = []  # stamps [ns] of the samples sent
         self.diag = []
         self.pub = rospy.Publisher('/imu/data_raw', Imu, queue_size=100)
         rospy.Subscriber('/imu/data', Imu, self.on_imu, queue_size=1000)
@@ -50,6 +51,7 @@ class AttitudeNodeTest(unittest.TestCase):
             self.t += DT
             m = Imu()
             m.header.stamp = rospy.Time.from_sec(self.t)
+            self.fed.append(m.header.stamp.to_nsec())
             m.header.frame_id = 'imu_link'
             m.orientation_covariance[0] = -1.0
             m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = gyro
@@ -93,6 +95,15 @@ class AttitudeNodeTest(unittest.TestCase):
         self.assertGreater(last.orientation_covariance[0], 0.0)
         self.assertGreater(last.orientation_covariance[8], 0.0)
         self.assertTrue(all(math.isfinite(c) for c in last.orientation_covariance))
+        # The start window (init_duration 0.5 s) is answered too, sample for sample, with the orientation
+        # marked unknown (REP-145): consumers waiting for the answer of each sample are never left waiting.
+        with self.lock:
+            fixed = [i for i, m in enumerate(self.out) if m.orientation_covariance[0] >= 0.0]
+            starting = self.out[:fixed[0]]
+            answered = [m.header.stamp.to_nsec() for m in self.out]
+        self.assertGreaterEqual(len(starting), int(0.5 / DT) - 1)
+        self.assertTrue(all(m.orientation_covariance[0] == -1.0 for m in starting))
+        self.assertEqual(answered, self.fed[:len(answered)], 'a sample of the start window was not answered')
 
         # 3. Yaw rate +0.5 rad/s about z for 1 s: counter-clockwise, yaw grows by 0.5 (REP-103).
         with self.lock:
@@ -123,6 +134,9 @@ class AttitudeNodeTest(unittest.TestCase):
         with self.lock:
             after = self.out[n_before:]
         self.assertTrue(after, 'no output after the time jump')
+        self.assertEqual(after[0].orientation_covariance[0], -1.0, 'the restart window must not claim an orientation')
+        after = [m for m in after if m.orientation_covariance[0] >= 0.0]
+        self.assertTrue(after, 'no orientation after the time jump')
         self.assertLess(after[-1].header.stamp.to_sec(), stamp_before - 90.0)
         r, p, y = rpy(after[-1].orientation)
         self.assertAlmostEqual(r, roll, delta=0.01)

@@ -67,7 +67,8 @@ class SimAttitude(unittest.TestCase):
             if self.est and stamp < self.last_est:
                 self.est = {}  # /sim/reset: a new timeline
             self.last_est = stamp
-            self.est[stamp] = rpy(msg.orientation)
+            if msg.orientation_covariance[0] >= 0.0:  # -1: the filter is still starting (no orientation)
+                self.est[stamp] = rpy(msg.orientation)
 
     def on_diag(self, msg):
         for s in msg.status:

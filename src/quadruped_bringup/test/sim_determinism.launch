@@ -15,8 +15,9 @@
     <rosparam command="load" ns="initial/joints" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <param name="lockstep" value="true"/>
     <param name="real_time_factor" value="0.0"/>
-    <!-- Identical runs on a loaded machine: wait (wall clock) rather than step without the commands. -->
-    <param name="lockstep_timeout" value="2.0"/>
+    <!-- Identical runs on a loaded machine: wait (wall clock) rather than step without the commands; the run
+         beside a CPU hog and a second robot stalled a process for over 2 s once (a step without its command). -->
+    <param name="lockstep_timeout" value="10.0"/>
     <param name="physics/seed" value="$(arg seed)"/>
     <param name="imu/gyro_bias_initial_std" value="0.02"/>
   </node>
@@ -34,6 +35,8 @@
     <arg name="overrides" value="$(find quadruped_bringup)/test/lockstep_trial.yaml"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
   </include>
+  <!-- The same for a cycle's /imu/data (below the simulator's bound). -->
+  <param name="gait_node/lockstep_imu_wait" value="8.0"/>
   <include file="$(find quadruped_bringup)/launch/attitude.launch">
     <arg name="driver" value="false"/>
     <arg name="expected_rate" value="300.0"/>

@@ -3,7 +3,8 @@
 ~lockstep_imu_wait 0.5 s): a cycle whose live stream (newest cmd_vel_stamped at most 0.1 s before it) has not
 reached it is held until a command stamped at or after it arrives, or the bound passes (counted); a cycle
 without a live stream is not held; a command over 1 s ahead of the last cycle is dropped (counted). This test
-is the joint source: it sends each /joint_states and waits for the /gait/foot_targets answering it."""
+is the joint source: it sends each /joint_states and waits for the /gait/foot_targets answering it. The
+gait/schedule_commands service (the same schedule, with a reply) says which commands came late."""
 import threading
 import time
 import unittest
@@ -13,6 +14,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped
 from quadruped_msgs.msg import FootTargets
+from quadruped_msgs.srv import ScheduleCommands
 from sensor_msgs.msg import JointState
 
 DT = 0.0033  # [s] control period
@@ -121,6 +123,36 @@ class GaitCmdHoldTest(unittest.TestCase):
         self.assertEqual(self.wait_counter("cmd_vel_stamped dropped (over 1 s ahead of the stream)", 1), 1)
         self.assertIsNotNone(self.answer(self.send_state(), 0.3), "a dropped command must not hold or release")
         self.assertGreaterEqual(self.counter("cycles held for cmd_vel_stamped"), 2)
+
+    def test_schedule_service(self):
+        rospy.wait_for_service("gait/schedule_commands", timeout=30.0)
+        schedule = rospy.ServiceProxy("gait/schedule_commands", ScheduleCommands)
+        def cmd(stamp, vx=0.0):
+            m = TwistStamped()
+            m.header.stamp = stamp
+            m.twist.linear.x = vx
+            return m
+
+        # Past the previous test's stream (over lockstep_cmd_gap ago): no cycle is held.
+        self.__class__.k += 40
+        received = self.wait_counter("cmd_vel_stamped received", self.counter("cmd_vel_stamped received"))
+        last = self.send_state()
+        self.assertIsNotNone(self.answer(last, 5.0))
+        # Two ahead of the last cycle, one at it (late: applies at the next cycle), one NaN (refused).
+        reply = schedule(commands=[cmd(self.stamp(self.k + 2)), cmd(self.stamp(self.k + 4)), cmd(last),
+                                   cmd(self.stamp(self.k + 3), float("nan"))])
+        self.assertEqual((reply.scheduled, reply.late, reply.rejected, reply.dropped), (3, 1, 1, 0))
+        self.assertAlmostEqual(reply.last_cycle, last.to_sec(), delta=1e-6)
+        # The cycles through k + 4 take the scheduled commands (none held: the stream is ahead of them).
+        for _ in range(4):
+            self.assertIsNotNone(self.answer(self.send_state(), 0.3), "a scheduled command held a cycle")
+        self.__class__.k += 40  # past the stream's end (a cycle just behind it would be held)
+        self.assertEqual(self.wait_counter("cmd_vel_stamped received", received + 3), received + 3)
+        self.assertEqual(self.wait_counter("cmd_vel_stamped pending", 0), 0)
+        # Over 1 s ahead with the stream hold on (the old timeline's, after a reset): dropped, said so.
+        reply = schedule(commands=[cmd(self.stamp(self.k + 400))])
+        self.assertEqual((reply.scheduled, reply.dropped), (0, 1))
+        self.__class__.k += 40  # past this stream too
 
 
 if __name__ == "__main__":

@@ -231,6 +231,7 @@ void DynamixelNode::loop()
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
     const ros::Time stamp = ros::Time::now();  // the read starts now: /joint_states is stamped at the read
     bool sit = false;
+    Clock::time_point written, published;
     try
     {
       std::lock_guard<std::mutex> lock(driver_mutex_);
@@ -238,15 +239,9 @@ void DynamixelNode::loop()
       sit = r.request_sit_down;
       if (!r.event.empty())
         ROS_WARN("dynamixel_node: %s", r.event.c_str());
-      const auto written = Clock::now();  // the cycle reads, then writes the goals
+      written = Clock::now();  // the cycle reads, then writes the goals
       publish(stamp);
-      std::lock_guard<std::mutex> stats(stats_mutex_);
-      for (const PublishedRead& p : recent_reads_)
-        if (have_cmd && p.stamp == cmd_stamp)
-          read_to_write_.add(std::chrono::duration<double>(written - p.read_start).count());
-      recent_reads_.push_back(PublishedRead{stamp, t0, Clock::now()});
-      if (recent_reads_.size() > 8)
-        recent_reads_.pop_front();
+      published = Clock::now();
     }
     catch (const std::exception& e)
     {
@@ -266,7 +261,13 @@ void DynamixelNode::loop()
     timespec cpu1{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
     {
-      std::lock_guard<std::mutex> lock(stats_mutex_);
+      std::lock_guard<std::mutex> lock(stats_mutex_);  // once per cycle, outside the bus lock
+      if (have_cmd)
+        for (const PublishedRead& p : recent_reads_)
+          if (p.stamp == cmd_stamp && !p.stamp.isZero())
+            read_to_write_.add(std::chrono::duration<double>(written - p.read_start).count());
+      recent_reads_[next_read_slot_] = PublishedRead{stamp, t0, published};
+      next_read_slot_ = (next_read_slot_ + 1) % recent_reads_.size();
       cycle_cpu_.add(static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
                      1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec));
       ++cycles_since_report_;
@@ -305,7 +306,7 @@ void DynamixelNode::onCommand(const sensor_msgs::JointState::ConstPtr& msg)
   {
     std::lock_guard<std::mutex> stats(stats_mutex_);
     for (const PublishedRead& p : recent_reads_)
-      if (p.stamp == msg->header.stamp)
+      if (p.stamp == msg->header.stamp && !p.stamp.isZero())
         answer_latency_.add(std::chrono::duration<double>(received - p.published).count());
   }
   std::lock_guard<std::mutex> lock(command_mutex_);

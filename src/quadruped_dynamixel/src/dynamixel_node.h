@@ -13,9 +13,9 @@
 #include <std_msgs/Bool.h>
 #include <std_srvs/SetBool.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -88,7 +88,10 @@ private:
     ros::Time stamp;
     std::chrono::steady_clock::time_point read_start, published;
   };
-  std::deque<PublishedRead> recent_reads_;  // the last few, to match answers by stamp
+  // The last few, to match answers by stamp: a fixed ring (no allocation in the 300 Hz loop); a default stamp is
+  // an empty slot.
+  std::array<PublishedRead, 8> recent_reads_{};
+  std::size_t next_read_slot_ = 0;
   quadruped_common::LatencyStats answer_latency_, read_to_write_, cycle_cpu_;
   ros::WallTime last_report_;
   double measured_rate_ = 0.0;

@@ -216,14 +216,9 @@ void LegOdometryNode::onImu(const sensor_msgs::Imu::ConstPtr& msg)
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       in.orientation_covariance(i, j) = msg->orientation_covariance[static_cast<std::size_t>(3 * i + j)];
-  if (msg->orientation_covariance[0] < 0.0)
-  {
-    // REP-145: -1 means "no orientation": this node needs the attitude filter's output, not raw data.
-    ROS_WARN_THROTTLE(5.0, "leg odometry: %s has no orientation (covariance[0] = -1): sample ignored",
-                      imu_sub_.getTopic().c_str());
-    last_problem_ = "imu/data without orientation";
-    return;
-  }
+  // REP-145: orientation_covariance[0] = -1 means "no orientation": the attitude filter answers so while it
+  // starts. Such a sample still answers its joint sample (buffered like the others; feedImu skips it), so that
+  // the first orientation is used from a defined sample on, whichever connection delivered first.
   const double t = msg->header.stamp.toSec();
   if (!imu_buffer_.empty() && t < imu_buffer_.back().first - odom_->config().reset_on_time_jump)
     imu_buffer_.clear();  // time went back (sim reset, bag loop): the old timeline's samples are of no use
@@ -242,6 +237,16 @@ void LegOdometryNode::feedImu(std::size_t n)
   {
     const auto [t, in] = imu_buffer_.front();
     imu_buffer_.pop_front();
+    if (in.orientation_covariance(0, 0) < 0.0)
+    {
+      ++imu_without_orientation_;
+      last_fed_imu_stamp_ = t;
+      ROS_INFO_THROTTLE(10.0,
+                        "leg odometry: %s without orientation (%lu so far): the attitude filter is starting, or the "
+                        "topic carries raw data, which this node cannot use",
+                        imu_sub_.getTopic().c_str(), static_cast<unsigned long>(imu_without_orientation_));
+      continue;
+    }
     const ImuResult r = odom_->addImu(t, in);
     if (r == ImuResult::kRejected)
     {
@@ -356,6 +361,7 @@ void LegOdometryNode::processPending()
 {
   // Each joint sample waits for the gait's answer to it (the /gait/state of the same stamp) unless the gait
   // is silent for longer than contact_timeout (then: load check alone, or prediction only).
+  const ros::WallTime now = ros::WallTime::now();  // once per call: the loop below may take many samples
   while (!pending_.empty())
   {
     const double t = pending_.front().first;
@@ -377,7 +383,6 @@ void LegOdometryNode::processPending()
     // hundreds of samples (a socket read brings many at once): a joint sample waits for its gait state and IMU
     // sample however long, unless that input is dead (nothing for input_timeout, wall clock) or the queue is
     // full. Only then does the result depend on timing; such cycles are counted.
-    const ros::WallTime now = ros::WallTime::now();
     const bool overflow = pending_.size() > kMaxPending;
     const bool gait_silent = overflow || !have_gait_ || (now - last_gait_wall_).toSec() > input_timeout_;
     // The IMU sample of this state (the first stamped >= t - imu_lag) and those before it go into the filter
@@ -506,6 +511,7 @@ void LegOdometryNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   stat.add("published", published_);
   stat.add("imu samples", c.imu_samples);
   stat.add("imu rejected", c.imu_rejected);
+  stat.add("imu without orientation (filter starting)", imu_without_orientation_);
   stat.add("joint samples processed without their imu sample", imu_waits_given_up_);
   stat.add("joint_states", c.leg_samples);
   stat.add("joint_states late", c.leg_late);

@@ -69,7 +69,8 @@ private:
   double last_imu_stamp_ = -std::numeric_limits<double>::infinity();      // newest received
   double last_fed_imu_stamp_ = -std::numeric_limits<double>::infinity();  // newest in the filter
   std::uint64_t imu_waits_given_up_ = 0;
-  double input_timeout_ = 1.0;  // [s, wall] an input silent this long is not waited for
+  std::uint64_t imu_without_orientation_ = 0;  // REP-145 "no orientation" samples (attitude filter starting)
+  double input_timeout_ = 1.0;                 // [s, wall] an input silent this long is not waited for
   ros::WallTime last_gait_wall_, last_imu_wall_;
   bool have_imu_ = false;
   static constexpr std::size_t kMaxPending = 1000;

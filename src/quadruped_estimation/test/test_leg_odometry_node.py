@@ -126,13 +126,16 @@ class LegOdometryNodeTest(unittest.TestCase):
             with self.lock:
                 d = dict(self.diag)
             if d and int(d.get("cycles without fresh gait/state", "0")) > 0 and \
-                    int(d.get("joint_states incomplete", "0")) > 0:
+                    int(d.get("joint_states incomplete", "0")) > 0 and \
+                    int(d.get("imu without orientation (filter starting)", "0")) > 0:
                 break
             self.publish(rospy.Time.now())
             time.sleep(0.01)
         self.assertTrue(d, "no diagnostics")
         self.assertGreater(int(d["joint_states incomplete"]), 0)
         self.assertGreater(int(d["cycles without fresh gait/state"]), 0)
+        # The 0.5 s without orientation (a sample every 5 ms) answered their joint samples and were counted.
+        self.assertGreaterEqual(int(d["imu without orientation (filter starting)"]), 20)
         self.assertGreater(int(d["foot updates"]), 0)
 
 

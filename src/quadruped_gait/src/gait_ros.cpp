@@ -251,6 +251,8 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   // A trial sends its whole profile ahead of time: a deep queue.
   cmd_stamped_sub_ = nh_.subscribe("cmd_vel_stamped", 10000, &GaitRos::cmdVelStampedCallback, this,
                                    ros::TransportHints().tcpNoDelay());
+  // The same schedule with a reply: a trial driver learns whether all its commands came in time.
+  schedule_srv_ = nh_.advertiseService("gait/schedule_commands", &GaitRos::scheduleCommands, this);
   ROS_INFO(
       "gait: gait '%s', T %.3f s, beta %.2f, h %.3f m, step %.3f m, K_theta %.2f, heading correction %s, "
       "lockstep %s",
@@ -318,11 +320,8 @@ void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
     if (pending_)
     {
       // The next state came before the held one's /imu/data (the simulator gave up waiting): finish it first.
-      imu_wait_timer_.stop();
-      const PendingCycle p = *pending_;
-      pending_.reset();
       ++imu_wait_preempted_;
-      have_held = runCycle(*p.msg, p.stamp, held);
+      have_held = runHeldCycle(held);
     }
     const bool wait_imu = lockstep_ && imuPending(stamp);
     const bool wait_cmd = lockstep_ && cmdPending(stamp);
@@ -420,6 +419,19 @@ bool GaitRos::cmdPending(const ros::Time& stamp) const
   }
   const double behind = stamp.toSec() - newest_cmd_stamp_;
   return behind > 0.0 && behind <= lockstep_cmd_gap_;
+}
+
+bool GaitRos::heldCycleReady() const
+{
+  return pending_ && !imuPending(pending_->stamp) && !cmdPending(pending_->stamp);
+}
+
+bool GaitRos::runHeldCycle(CycleMessages& messages)
+{
+  imu_wait_timer_.stop();
+  const PendingCycle p = *pending_;
+  pending_.reset();
+  return runCycle(*p.msg, p.stamp, messages);
 }
 
 bool GaitRos::imuAnswers(const ros::Time& stamp) const
@@ -635,22 +647,24 @@ void GaitRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
       // order): feeding it to the restarted gait would make the run depend on that order.
       return;
     }
-    // REP-145: orientation_covariance[0] = -1 means "no orientation".
+    // REP-145: orientation_covariance[0] = -1 means "no orientation" (the attitude filter answers so while it
+    // starts): not a fault, and still the answer of its cycle.
     const auto& q = msg->orientation;
-    if (msg->orientation_covariance[0] < 0.0 || !gait_->setImuOrientation(t, q.w, q.x, q.y, q.z))
+    if (msg->orientation_covariance[0] < 0.0)
+    {
+      ++imu_without_orientation_;
+    }
+    else if (!gait_->setImuOrientation(t, q.w, q.x, q.y, q.z))
     {
       ++rejected_imu_;
-      ROS_WARN_THROTTLE(5.0, "gait: /imu/data without a valid orientation ignored");
+      ROS_WARN_THROTTLE(5.0, "gait: /imu/data with an invalid orientation ignored");
     }
     // Even a rejected sample is the answer a held cycle waits for.
     last_imu_stamp_ = ros::Time(t);
     have_imu_stamp_ = true;
-    if (pending_ && imuAnswers(pending_->stamp) && !cmdPending(pending_->stamp))
+    if (heldCycleReady())
     {
-      imu_wait_timer_.stop();
-      const PendingCycle p = *pending_;
-      pending_.reset();
-      have = runCycle(*p.msg, p.stamp, messages);
+      have = runHeldCycle(messages);
     }
   }
   if (have)
@@ -669,26 +683,57 @@ void GaitRos::imuWaitTimeout(const ros::WallTimerEvent& /*event*/)
     {
       return;
     }
-    const PendingCycle p = *pending_;
-    pending_.reset();
-    if (cmdPending(p.stamp))
+    const ros::Time stamp = pending_->stamp;
+    if (cmdPending(stamp))
     {
       ++cmd_wait_timeouts_;
       ROS_WARN_THROTTLE(5.0, "gait: cmd_vel_stamped did not reach %.4f within %.3f s (wall): cycle run without it",
-                        p.stamp.toSec(), lockstep_imu_wait_);
+                        stamp.toSec(), lockstep_imu_wait_);
     }
-    if (imuPending(p.stamp))
+    if (imuPending(stamp))
     {
       ++imu_wait_timeouts_;
       ROS_WARN_THROTTLE(5.0, "gait: no /imu/data stamped %.4f within %.3f s (wall): cycle run with the latest sample",
-                        p.stamp.toSec(), lockstep_imu_wait_);
+                        stamp.toSec(), lockstep_imu_wait_);
     }
-    have = runCycle(*p.msg, p.stamp, messages);
+    have = runHeldCycle(messages);
   }
   if (have)
   {
     finishCycle(messages);
   }
+}
+
+GaitRos::CommandAdded GaitRos::addStampedCommand(const geometry_msgs::TwistStamped& msg)
+{
+  StampedCommand c;
+  c.stamp = msg.header.stamp.isZero() ? ros::Time::now().toSec() : msg.header.stamp.toSec();
+  c.vx = msg.twist.linear.x;
+  c.vy = msg.twist.linear.y;
+  c.wz = msg.twist.angular.z;
+  // A stream command is at most its sender's delay ahead of the cycles (the mux rejects more than its max_lead);
+  // one far ahead was sent on the old timeline and delivered after a restart.
+  constexpr double kMaxStreamLead = 1.0;  // [s]
+  if (lockstep_cmd_gap_ > 0.0 && have_cycle_ && c.stamp > last_t_ + kMaxStreamLead)
+  {
+    ++stream_dropped_;
+    return CommandAdded::kDropped;  // scheduled, it would apply when the new timeline reaches its stamp
+  }
+  const std::size_t late = schedule_.late();
+  if (!schedule_.add(c, have_cycle_ ? last_t_ : -std::numeric_limits<double>::infinity()))
+  {
+    ROS_WARN_THROTTLE(1.0, "gait: rejected a non-finite stamped command");
+    return CommandAdded::kRejected;
+  }
+  newest_cmd_stamp_ = have_cmd_stamp_ ? std::max(newest_cmd_stamp_, c.stamp) : c.stamp;
+  have_cmd_stamp_ = true;
+  if (schedule_.late() != late)
+  {
+    ROS_WARN_THROTTLE(1.0, "gait: stamped command %.4f arrived after the cycle %.4f: applied at the next cycle",
+                      c.stamp, last_t_);
+    return CommandAdded::kLate;
+  }
+  return CommandAdded::kScheduled;
 }
 
 void GaitRos::cmdVelStampedCallback(const geometry_msgs::TwistStamped::ConstPtr& msg)
@@ -697,46 +742,50 @@ void GaitRos::cmdVelStampedCallback(const geometry_msgs::TwistStamped::ConstPtr&
   bool have = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    StampedCommand c;
-    c.stamp = msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
-    c.vx = msg->twist.linear.x;
-    c.vy = msg->twist.linear.y;
-    c.wz = msg->twist.angular.z;
-    // A stream command is at most its sender's delay ahead of the cycles (the mux rejects more than its max_lead);
-    // one far ahead was sent on the old timeline and delivered after a restart.
-    constexpr double kMaxStreamLead = 1.0;  // [s]
-    if (lockstep_cmd_gap_ > 0.0 && have_cycle_ && c.stamp > last_t_ + kMaxStreamLead)
-    {
-      ++stream_dropped_;
-      return;  // scheduled, it would apply when the new timeline reaches its stamp
-    }
-    const std::size_t late = schedule_.late();
-    if (!schedule_.add(c, have_cycle_ ? last_t_ : -std::numeric_limits<double>::infinity()))
-    {
-      ROS_WARN_THROTTLE(1.0, "gait: rejected a non-finite cmd_vel_stamped");
-      return;
-    }
-    if (schedule_.late() != late)
-    {
-      ROS_WARN_THROTTLE(1.0,
-                        "gait: cmd_vel_stamped stamped %.4f arrived after the cycle %.4f: applied at the next cycle",
-                        c.stamp, last_t_);
-    }
-    newest_cmd_stamp_ = have_cmd_stamp_ ? std::max(newest_cmd_stamp_, c.stamp) : c.stamp;
-    have_cmd_stamp_ = true;
+    addStampedCommand(*msg);
     // A cycle held for the command stream runs once the stream has reached it (and its /imu/data is in).
-    if (pending_ && !cmdPending(pending_->stamp) && !imuPending(pending_->stamp))
-    {
-      imu_wait_timer_.stop();
-      const PendingCycle p = *pending_;
-      pending_.reset();
-      have = runCycle(*p.msg, p.stamp, messages);
-    }
+    have = heldCycleReady() && runHeldCycle(messages);
   }
   if (have)
   {
     finishCycle(messages);
   }
+}
+
+bool GaitRos::scheduleCommands(quadruped_msgs::ScheduleCommands::Request& req,
+                               quadruped_msgs::ScheduleCommands::Response& res)
+{
+  CycleMessages messages;
+  bool have = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    res.last_cycle = have_cycle_ ? last_t_ : std::numeric_limits<double>::quiet_NaN();
+    for (const geometry_msgs::TwistStamped& m : req.commands)
+    {
+      switch (addStampedCommand(m))
+      {
+        case CommandAdded::kLate:
+          ++res.late;
+          ++res.scheduled;
+          break;
+        case CommandAdded::kScheduled:
+          ++res.scheduled;
+          break;
+        case CommandAdded::kRejected:
+          ++res.rejected;
+          break;
+        case CommandAdded::kDropped:
+          ++res.dropped;
+          break;
+      }
+    }
+    have = heldCycleReady() && runHeldCycle(messages);
+  }
+  if (have)
+  {
+    finishCycle(messages);
+  }
+  return true;
 }
 
 bool GaitRos::sitDown(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigger::Response& res)
@@ -778,6 +827,7 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("cmd_vel timed out", gait_->commandTimedOut(last_t_));
   stat.add("rejected cmd_vel", gait_->rejectedCommands());
   stat.add("rejected imu", rejected_imu_);
+  stat.add("imu/data without orientation (filter starting)", imu_without_orientation_);
   stat.add("incomplete joint_states", incomplete_joint_states_);
   stat.add("lockstep", lockstep_);
   stat.add("cycles held for /imu/data", imu_waits_);

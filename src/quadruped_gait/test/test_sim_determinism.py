@@ -5,10 +5,14 @@ Run A on a quiet machine; run B beside a CPU hog (one busy loop per core, bounde
 simulated robot walking its demo on its own ROS master. Each run restarts the loop (/sim/reset) and sends
 its command profile ahead of time (quadruped_gait.trial). Every /sim/ground_truth message of the run is
 kept as its serialised bytes without the header's seq (which counts on across runs); the two sequences
-must be equal byte for byte and have one message per control cycle.
+must be equal byte for byte and have one message per control cycle. When they differ, the test also says where
+the runs parted first on each topic of the loop (joint states and commands, IMU raw and filtered, foot targets,
+gait state): the earliest of them is where the difference entered.
 """
 import hashlib
+import io
 import os
+import pickle
 import signal
 import socket
 import struct
@@ -21,12 +25,15 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
+from quadruped_msgs.msg import GaitState
 from quadruped_gait.trial import TrialDriver
 
 # Stand up, forward with a turn, sideways, a stop, backwards: every input path of the gait.
 PROFILE = [(1.5, 0.15, 0.0, 0.3), (1.0, 0.0, 0.05, 0.0), (0.5, 0.0, 0.0, 0.0), (1.0, -0.1, 0.0, -0.3)]
 START = 2.5  # [s] sim time of the first command (the gait stands up in 1.5 s)
 CYCLE_NS = 3300000  # control period of sim.yaml [ns]
+# The loop's topics, compared when the ground truth differs (all carry a header stamp after a 4-byte seq).
+LOOP_TOPICS = ("joint_states", "joint_commands", "imu/data_raw", "imu/data", "gait/foot_targets", "gait/state")
 
 
 def free_port():
@@ -70,26 +77,47 @@ class SimDeterminism(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
         self.raw = []  # (stamp ns, bytes without seq) of the current timeline
+        self.loop = {t: [] for t in LOOP_TOPICS}  # the same for the loop's topics
         self.diag = {}
-        rospy.Subscriber("sim/ground_truth", rospy.AnyMsg, self.on_truth, queue_size=None, tcp_nodelay=True)
-        rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag, queue_size=100)
+        # First: rospy keeps one subscription per topic and process, with the queue size given last (gait/state).
         self.driver = TrialDriver()
+        rospy.Subscriber("sim/ground_truth", rospy.AnyMsg, self.on_truth, queue_size=None, tcp_nodelay=True)
+        for topic in LOOP_TOPICS:
+            # gait/state: TrialDriver's subscription, so its type.
+            rospy.Subscriber(topic, GaitState if topic == "gait/state" else rospy.AnyMsg, self.on_loop,
+                             callback_args=topic, queue_size=None, tcp_nodelay=True)
+        rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag, queue_size=100)
 
-    def on_truth(self, msg):
-        b = bytes(msg._buff)
+    @staticmethod
+    def _append(timeline, msg):
+        if isinstance(msg, rospy.AnyMsg):
+            b = bytes(msg._buff)
+        else:
+            buf = io.BytesIO()
+            msg.serialize(buf)
+            b = buf.getvalue()
         secs, nsecs = struct.unpack("<II", b[4:12])
         stamp = secs * 1000000000 + nsecs
+        if timeline and stamp < timeline[-1][0]:
+            del timeline[:]  # /sim/reset
+        timeline.append((stamp, b[4:]))
+
+    def on_truth(self, msg):
         with self.lock:
-            if self.raw and stamp < self.raw[-1][0]:
-                self.raw = []  # /sim/reset
-            self.raw.append((stamp, b[4:]))
+            self._append(self.raw, msg)
+
+    def on_loop(self, msg, topic):
+        with self.lock:
+            self._append(self.loop[topic], msg)
 
     def on_diag(self, msg):
         for s in msg.status:
             v = {x.key: x.value for x in s.values}
             for key in ("missed deadlines", "held cycles run without their /imu/data (wait bound passed)",
                         "held cycles run without their /imu/data (next /joint_states came)",
-                        "cmd_vel_stamped late (stamp before the last cycle)", "cycles held for /imu/data"):
+                        "cmd_vel_stamped late (stamp before the last cycle)", "cycles held for /imu/data",
+                        "cmd_vel_stamped received", "cmd_vel_stamped pending", "restarts (stamp jumped back)",
+                        "commands from before a reset dropped"):
                 if key in v:
                     self.diag[s.name + ": " + key] = v[key]
 
@@ -109,30 +137,47 @@ class SimDeterminism(unittest.TestCase):
             time.sleep(0.01)
         with self.lock:
             run = [r for r in self.raw if r[0] <= end_ns]
+            loop = {t: [r for r in v if r[0] <= end_ns] for t, v in self.loop.items()}
         digest = hashlib.sha256(b"".join(b for _, b in run)).hexdigest()
         print("RESULT %s: %d ground-truth messages to t = %.3f s, sha256 %s, %.1f s wall for the profile" % (
             label, len(run), end + 0.5, digest, wall))
         # One message per cycle from the reset on (none missed by this recorder).
         self.assertEqual([s for s, _ in run], [k * CYCLE_NS for k in range(len(run))], label + ": cycles missing")
         self.assertGreaterEqual(run[-1][0], end_ns - CYCLE_NS, label + ": run incomplete")
-        return run, digest
+        return run, digest, loop
+
+    @staticmethod
+    def first_difference(a, b):
+        """Stamp [s] of the first message that differs between two runs of one topic, None if none does (over the
+        messages both runs have: the last ones may still be on their way)."""
+        # By stamp: a message of the old timeline delivered after the reset may sit in one run's list.
+        ka, kb = dict(a), dict(b)
+        for stamp in sorted(set(ka) & set(kb)):
+            if ka[stamp] != kb[stamp]:
+                return stamp * 1e-9
+        return None
 
     def test_identical_runs(self):
         self.driver.wait_for_stack()
-        a, digest_a = self.run_trial("run A (quiet)")
+        a, digest_a, loop_a = self.run_trial("run A (quiet)")
         diag_a = dict(self.diag)
         load = Load(300.0)
         try:
             time.sleep(5.0)  # the robot beside starts up and walks
-            b, digest_b = self.run_trial("run B (CPU hog and a second simulated robot beside)")
+            b, digest_b, loop_b = self.run_trial("run B (CPU hog and a second simulated robot beside)")
         finally:
             load.stop()
         print("diagnostics after A: %s" % diag_a)
         print("diagnostics after B: %s" % self.diag)
+        parted = {t: self.first_difference(loop_a[t], loop_b[t]) for t in LOOP_TOPICS}
+        if os.environ.get("DETERMINISM_DUMP"):  # for a closer look by hand (pickle of both runs' messages)
+            with open(os.environ["DETERMINISM_DUMP"], "wb") as f:
+                pickle.dump({"a": a, "b": b, "loop_a": loop_a, "loop_b": loop_b}, f)
+        print("loop topics: first difference between the runs (s; None: identical): %s" % parted)
         self.assertEqual(len(a), len(b), "runs of different length")
         first = next((i for i, (x, y) in enumerate(zip(a, b)) if x[1] != y[1]), None)
-        self.assertIsNone(first, "ground truth differs from t = %.4f s on" % (a[first][0] * 1e-9 if first is not None
-                                                                             else 0.0))
+        self.assertIsNone(first, "ground truth differs from t = %.4f s on; loop topics first differ at %s" % (
+            a[first][0] * 1e-9 if first is not None else 0.0, parted))
         self.assertEqual(digest_a, digest_b)
 
 

@@ -32,6 +32,11 @@ public:
 
 private:
   void imuCallback(const sensor_msgs::Imu::ConstPtr& msg);
+  // While the filter starts (and on the sample that reset it), each sample is still answered, with the
+  // orientation marked unknown (REP-145: orientation_covariance[0] = -1). Consumers in lockstep (gait, leg
+  // odometry) then get one answer per sample from the first on, and the first orientation reaches them at a
+  // defined cycle, not at whichever cycle its message happened to arrive before.
+  void publishWithoutOrientation(const sensor_msgs::Imu& in);
   void magCallback(const sensor_msgs::MagneticField::ConstPtr& msg);
   void timerCallback(const ros::TimerEvent&);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -61,6 +66,7 @@ private:
   bool have_imu_ = false;
   bool have_mag_ = false;
   unsigned long published_ = 0;
+  unsigned long published_without_orientation_ = 0;
   std::string unknown_params_;  // for the diagnostics
 };
 

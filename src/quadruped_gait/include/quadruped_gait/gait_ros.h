@@ -11,6 +11,7 @@
 #include <nav_msgs/Odometry.h>
 #include <quadruped_msgs/FootTargets.h>
 #include <quadruped_msgs/GaitState.h>
+#include <quadruped_msgs/ScheduleCommands.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/JointState.h>
@@ -58,6 +59,16 @@ private:
   // /imu/data has not arrived yet is held (never blocking a callback) until it does or the wall-clock
   // bound ~lockstep_imu_wait passes.
   void cmdVelStampedCallback(const geometry_msgs::TwistStamped::ConstPtr& msg);
+  bool scheduleCommands(quadruped_msgs::ScheduleCommands::Request& req,
+                        quadruped_msgs::ScheduleCommands::Response& res);
+  enum class CommandAdded
+  {
+    kScheduled,
+    kLate,      // scheduled, but stamped at or before the last cycle run
+    kRejected,  // NaN/inf
+    kDropped,   // over 1 s ahead of the cycles with the stream hold on
+  };
+  CommandAdded addStampedCommand(const geometry_msgs::TwistStamped& msg);  // mutex_ held
   void imuWaitTimeout(const ros::WallTimerEvent& event);
   bool imuLive(const ros::Time& stamp) const;
   bool imuAnswers(const ros::Time& stamp) const;  // the last /imu/data is the one of this /joint_states
@@ -87,7 +98,10 @@ private:
   // One control cycle for `msg` stamped `stamp` (under the lock); false if the gait has no targets yet.
   bool runCycle(const sensor_msgs::JointState& msg, const ros::Time& stamp, CycleMessages& out);
   void finishCycle(const CycleMessages& messages);  // publish and tick (outside the lock)
-  struct PendingCycle                               // a /joint_states held for its /imu/data (lockstep)
+  // The held cycle (if any) has its /imu/data and command stream; runHeldCycle runs it (both: mutex_ held).
+  bool heldCycleReady() const;
+  bool runHeldCycle(CycleMessages& out);
+  struct PendingCycle  // a /joint_states held for its /imu/data (lockstep)
   {
     sensor_msgs::JointState::ConstPtr msg;
     ros::Time stamp;
@@ -111,6 +125,7 @@ private:
   std::vector<double> joint_buffer_;
   std::size_t incomplete_joint_states_ = 0;
   std::size_t rejected_imu_ = 0;
+  std::size_t imu_without_orientation_ = 0;  // REP-145 "no orientation" (the filter starting)
   // /estop (latched): while true the command is zero and walking is disabled; ~enable_walking is
   // remembered separately so that releasing the e-stop restores what the service last asked for.
   bool estop_ = false;
@@ -153,6 +168,7 @@ private:
   ros::ServiceServer sit_srv_;
   ros::ServiceServer stand_srv_;
   ros::ServiceServer enable_srv_;
+  ros::ServiceServer schedule_srv_;
   tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<dynamic_reconfigure::Server<GaitConfig>> reconfigure_;
   boost::recursive_mutex reconfigure_mutex_;

@@ -1,10 +1,13 @@
 """Drive the gait with commands that take effect at defined cycles (README "Identical runs").
 
 /cmd_vel (a Twist, stamped by the gait on arrival) makes a trial depend on when a message happens to
-arrive. This helper sends geometry_msgs/TwistStamped on cmd_vel_stamped instead: the gait applies each
+arrive. This helper schedules geometry_msgs/TwistStamped commands instead, through the gait's
+gait/schedule_commands service (the schedule of cmd_vel_stamped, with a reply): the gait applies each
 command from the first cycle whose stamp is >= the command's stamp, and its timeout counts from that
 stamp in sim time. A whole profile is sent ahead of time, one command every `period` (shorter than the
-gait's cmd_timeout), ending with a zero command.
+gait's cmd_timeout), ending with a zero command. The reply says whether every command came before its
+cycle; if one did not (this process was slow, e.g. on a loaded machine: the lockstep sim does not wait
+for it), the trial starts over (start_trial), so every trial that runs is the same trial.
 
 Typical trial:
     driver = TrialDriver()
@@ -19,6 +22,7 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped
 from quadruped_msgs.msg import GaitState
+from quadruped_msgs.srv import ScheduleCommands
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Empty
 
@@ -43,10 +47,11 @@ class TrialDriver:
         self.wall_timeout = wall_timeout
         self.clock_ns = None  # last /clock [ns]
         self.state = None     # last /gait/state
-        self.pub = rospy.Publisher("cmd_vel_stamped", TwistStamped, queue_size=100000, tcp_nodelay=True)
+        self.schedule = rospy.ServiceProxy("gait/schedule_commands", ScheduleCommands, persistent=False)
         rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=10, tcp_nodelay=True)
         rospy.Subscriber("gait/state", GaitState, self._on_state, queue_size=10)
         self.fallbacks = {}  # "<status name>: <key>" -> count, from /diagnostics
+        self.fallback_stamps = {}  # the same -> sim time [s] of its last report
         rospy.Subscriber("diagnostics", DiagnosticArray, self._on_diag, queue_size=100)
 
     def _on_clock(self, msg):
@@ -59,11 +64,19 @@ class TrialDriver:
         for status in msg.status:
             for kv in status.values:
                 if kv.key in FALLBACKS:
-                    self.fallbacks[status.name + ": " + kv.key] = kv.value
+                    name = status.name + ": " + kv.key
+                    self.fallbacks[name] = kv.value
+                    self.fallback_stamps[name] = msg.header.stamp.to_sec()
 
     def fallback_report(self):
         """The fallback counters seen so far (since the nodes started), e.g. for a trial's RESULT line."""
         return ", ".join("%s %s" % kv for kv in sorted(self.fallbacks.items()))
+
+    def fallbacks_at(self, t, what):
+        """The fallback counters {name: int}, once every one was reported at or after sim time t [s] (waits)."""
+        self._wait(lambda: self.fallback_stamps and all(s >= t for s in list(self.fallback_stamps.values())),
+                   "diagnostics of every fallback counter at t >= %.1f s (%s)" % (t, what))
+        return {k: int(float(v)) for k, v in list(self.fallbacks.items())}
 
     def now(self):
         """Sim time of the last /clock [s] (None before the first)."""
@@ -79,10 +92,16 @@ class TrialDriver:
             time.sleep(0.002)
 
     def wait_for_stack(self, mode="standing"):
-        """Waits until /clock runs, the gait listens on cmd_vel_stamped and reports `mode` on /gait/state."""
+        """Waits until /clock runs, the gait offers gait/schedule_commands and reports `mode` on /gait/state."""
         self._wait(lambda: self.clock_ns is not None, "/clock")
-        self._wait(lambda: self.pub.get_num_connections() > 0, "a subscriber of cmd_vel_stamped (gait_node)")
+        self._wait_for_schedule()
         self._wait(lambda: self.state is not None and self.state.mode == mode, "/gait/state mode '%s'" % mode)
+
+    def _wait_for_schedule(self):
+        try:
+            self.schedule.wait_for_service(timeout=self.wall_timeout)
+        except rospy.ROSException as e:
+            raise TrialError("gait/schedule_commands (gait_node) not offered: %s" % e)
 
     def restart(self, settle=0.1):
         """/sim/reset, then waits until the new timeline has run `settle` s of sim time: by then the gait has
@@ -140,12 +159,21 @@ class TrialDriver:
         return m
 
     def send_profile(self, steps, start, lead=0.5):
-        """Sends a whole profile ahead of time (see profile_messages); returns its end [s, sim]. Raises
-        TrialError if the sim is already within `lead` s of the start (a command could arrive late)."""
+        """Schedules a whole profile ahead of time (see profile_messages); returns its end [s, sim]. Raises
+        TooLate if the sim is already within `lead` s of the start, or if the gait's reply says a command came
+        after its cycle; TrialError if the gait refused one."""
         msgs, end = self.profile_messages(steps, start)
-        self._wait(lambda: self.pub.get_num_connections() > 0, "a subscriber of cmd_vel_stamped (gait_node)")
+        self._wait_for_schedule()
         if self.now() is None or self.now() > start - lead:
             raise TooLate("sim time %s s is not %.2f s before the profile start %.3f s" % (self.now(), lead, start))
-        for m in msgs:
-            self.pub.publish(m)
+        try:
+            reply = self.schedule(commands=msgs)
+        except rospy.ServiceException as e:
+            raise TrialError("gait/schedule_commands failed: %s" % e)
+        if reply.rejected or reply.dropped:
+            raise TrialError("the gait refused %d of %d commands (%d non-finite, %d too far ahead)" % (
+                reply.rejected + reply.dropped, len(msgs), reply.rejected, reply.dropped))
+        if reply.late:
+            raise TooLate("%d of %d commands came after their cycle (the gait was at %.4f s)" % (
+                reply.late, len(msgs), reply.last_cycle))
         return end

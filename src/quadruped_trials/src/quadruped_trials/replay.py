@@ -100,8 +100,9 @@ def replay(bag_path, params=None, timeout=300.0, start_ns=None):
         def on_out(m):
             ns = m.header.stamp.to_nsec()
             with lock:
-                out_ns.append(ns)
-                out_q.append((m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w))
+                if m.orientation_covariance[0] >= 0.0:  # -1: an answer of the start window, no orientation
+                    out_ns.append(ns)
+                    out_q.append((m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w))
                 done["last"] = max(done["last"], index.get(ns, -1))
 
         sub = rospy.Subscriber("/imu/data", Imu, on_out, queue_size=10000, tcp_nodelay=True)

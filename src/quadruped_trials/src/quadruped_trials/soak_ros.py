@@ -6,10 +6,9 @@ import xmlrpc.client
 
 import rosgraph
 import rospy
-from diagnostic_msgs.msg import DiagnosticArray
 from std_msgs.msg import Bool
 
-from quadruped_gait.trial import FALLBACKS, TrialDriver, TrialError
+from quadruped_gait.trial import TrialDriver, TrialError
 from quadruped_trials import soak
 
 
@@ -31,21 +30,13 @@ class Soak:
         self.driver = TrialDriver(wall_timeout=float(rospy.get_param("~wall_timeout", 120.0)))
         self.fallen_at = None
         self.t_reset_done = None
-        self.diag = {}  # "status: key" -> (sim stamp [s], value)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen, queue_size=10)
-        rospy.Subscriber("diagnostics", DiagnosticArray, self.on_diag, queue_size=1000)
 
     def on_fallen(self, msg):
         now = self.driver.now()
         # The latched state of before the reset arrives first: count only what the new timeline reports.
         if msg.data and self.t_reset_done is not None and now is not None and now >= self.t_reset_done:
             self.fallen_at = self.fallen_at if self.fallen_at is not None else now
-
-    def on_diag(self, msg):
-        for status in msg.status:
-            for kv in status.values:
-                if kv.key in FALLBACKS:
-                    self.diag[status.name + ": " + kv.key] = (msg.header.stamp.to_sec(), int(float(kv.value)))
 
     def node_pids(self):
         """{node name: pid} of every node on the master but this one."""
@@ -62,12 +53,6 @@ class Soak:
                 continue
         return pids
 
-    def fallbacks_at(self, t, what):
-        """The fallback counters, waiting until every one was reported at or after sim time t."""
-        self.driver.wait_for(lambda: self.diag and all(s >= t for s, _ in self.diag.values()),
-                             "diagnostics of every fallback counter at t >= %.1f s (%s)" % (t, what))
-        return {k: v for k, (_, v) in self.diag.items()}
-
     def run(self):
         duration = float(rospy.get_param("~duration", 1800.0))
         seed = int(rospy.get_param("~seed", 1))
@@ -83,7 +68,7 @@ class Soak:
         wall0 = time.monotonic()
         end = d.start_trial([seg[:4] for seg in profile], start)
         self.t_reset_done = 0.2
-        before = self.fallbacks_at(1.0, "before the profile")
+        before = self.driver.fallbacks_at(1.0, "before the profile")
         memory = {name: [] for name in pids}
         restarts = {}
         t = start
@@ -105,7 +90,7 @@ class Soak:
             elif after_pids[name] != pid:
                 restarts.setdefault(name, "restarted (pid %d, then %d)" % (pid, after_pids[name]))
         d.wait_until(end + 1.0)
-        after = self.fallbacks_at(end + 1.0, "after the profile")
+        after = self.driver.fallbacks_at(end + 1.0, "after the profile")
         report = {
             "seed": seed, "duration": duration, "warmup": warmup, "segments": len(profile),
             "fallen": self.fallen_at is not None, "fallen_at": self.fallen_at, "restarts": restarts,
