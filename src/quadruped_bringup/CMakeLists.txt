@@ -21,6 +21,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_pacing.test)
   add_rostest(test/sim_launch.test)
   add_rostest(test/sim_launch_demo.test)
+  # demo:=true assist:=true: the simulated worker pushes, the force follower drives (no /cmd_vel script).
+  add_rostest(test/sim_launch_demo_assist.test)
   # launch/attitude.launch on the simulated MPU-9250 register map.
   add_rostest(test/attitude_launch.test)
   # launch/loadcell.launch reading the Nano firmware in simavr (quadruped_loadcell's simavr test).

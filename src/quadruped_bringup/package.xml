@@ -31,6 +31,7 @@
   <exec_depend>std_msgs</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>rosnode</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
   <test_depend>quadruped_msgs</test_depend>
 </package>

@@ -2,7 +2,8 @@
   <!-- The simulated robot: ODE sim_node (same topics as the real robot), robot_state_publisher, and rviz
        if asked. Runs headless by default (no display needed). All parameters: config/sim.yaml.
        With controller:=true (default) also ik_node + gait_node + attitude_node: the robot stands up and waits for /cmd_vel
-       (demo:=true drives a scripted walk; or rosrun quadruped_gait teleop_key.py in another terminal).
+       (demo:=true drives a scripted walk; or rosrun quadruped_gait teleop_key.py in another terminal; with
+       assist:=true, demo:=true is the simulated worker pushing the handle, followed by the force follower).
        nodelet:=true loads sim, ik, gait and the attitude filter into one nodelet manager (quadruped_manager):
        messages pass as shared pointers, no serialisation; nodelet:=false runs them as separate processes. -->
   <arg name="rviz" default="false" doc="start rviz (needs a display)"/>
@@ -17,7 +18,8 @@
   <arg name="gait_overrides" default="" doc="optional YAML of gait parameters loaded over gait_config"/>
   <arg name="imu_from_truth" default="false"
        doc="heading for the gait from the simulator's true attitude instead of the attitude filter (debugging)"/>
-  <arg name="demo" default="false" doc="scripted /cmd_vel demo (forward, turn, sideways, back, stop)"/>
+  <arg name="demo" default="false"
+       doc="scripted demo: a /cmd_vel script (forward, turn, sideways, back, stop); with assist:=true the simulated worker pushing the handle instead (config/demo_walker.yaml)"/>
   <arg name="assist" default="false" doc="force_follower + command_mux on the simulated load cell (assist.launch)"/>
   <arg name="nodelet" default="false" doc="sim, ik, gait, attitude filter as nodelets in one process (zero copy)"/>
   <arg name="manager" default="quadruped_manager" doc="nodelet manager name (nodelet:=true)"/>
@@ -34,6 +36,8 @@
     <rosparam command="load" file="$(arg config)"/>
     <rosparam param="initial/joints" command="load" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <rosparam command="load" file="$(arg sim_overrides)" if="$(eval sim_overrides != '')"/>
+    <rosparam command="load" ns="human" file="$(find quadruped_bringup)/config/demo_walker.yaml"
+              if="$(eval demo and assist)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
   </node>
@@ -42,6 +46,8 @@
     <rosparam command="load" file="$(arg config)"/>
     <rosparam param="initial/joints" command="load" file="$(find quadruped_description)/config/nominal_stance.yaml"/>
     <rosparam command="load" file="$(arg sim_overrides)" if="$(eval sim_overrides != '')"/>
+    <rosparam command="load" ns="human" file="$(find quadruped_bringup)/config/demo_walker.yaml"
+              if="$(eval demo and assist)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
   </node>
@@ -80,7 +86,7 @@
       <arg name="expected_rate" value="300.0"/>
       <arg name="manager" value="$(eval manager if nodelet else '')"/>
     </include>
-    <node name="demo_walk" pkg="quadruped_gait" type="demo_walk.py" output="screen" if="$(arg demo)"/>
+    <node name="demo_walk" pkg="quadruped_gait" type="demo_walk.py" output="screen" if="$(eval demo and not assist)"/>
   </group>
   <!-- In lockstep the force chain is stamped (config/assist_lockstep.yaml): the follower stamps each command
        at its force sample + command_delay, the mux forwards that stamp on cmd_vel_stamped (not /cmd_vel), and
