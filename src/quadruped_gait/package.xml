@@ -31,6 +31,8 @@
   <exec_depend>rospy</exec_depend>
 
   <test_depend>python3-yaml</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>rosmaster</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>tf2_msgs</test_depend>
 

@@ -22,6 +22,7 @@ import threading
 import time
 import unittest
 
+import rosgraph
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
@@ -53,13 +54,33 @@ class Load:
         for _ in range(os.cpu_count() or 1):
             self.procs.append(subprocess.Popen([sys.executable, "-c", hog]))
         env = dict(os.environ)
-        port = free_port()
-        env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
+        self.master, env["ROS_MASTER_URI"] = self.own_master(env)
         # Its own process group: stop() ends the roslaunch and everything it started.
         self.beside = subprocess.Popen(
-            ["roslaunch", "-p", str(port), "--no-summary", "quadruped_bringup", "sim.launch",
-             "demo:=true", "real_time_factor:=0.0"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-            start_new_session=True)
+            ["roslaunch", "--no-summary", "quadruped_bringup", "sim.launch", "demo:=true", "real_time_factor:=0.0"],
+            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+
+    @staticmethod
+    def own_master(env):
+        """A master of its own on a free port. `roslaunch -p PORT` joins whatever master already answers there:
+        once another test's master took the port between free_port() and roslaunch, and the robot beside then
+        published its /sim/ground_truth on that test's master."""
+        for _ in range(10):
+            port = free_port()
+            uri = "http://127.0.0.1:%d" % port
+            master = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL, start_new_session=True)
+            end = time.monotonic() + 20.0
+            while time.monotonic() < end and master.poll() is None:
+                try:
+                    if rosgraph.Master("/test_sim_determinism_load", master_uri=uri).getPid() == master.pid:
+                        return master, uri
+                except Exception:  # not up yet, or another process answers on the port
+                    pass
+                time.sleep(0.1)
+            master.kill()
+            master.wait()
+        raise RuntimeError("no free port for the second robot's master")
 
     def stop(self):
         for p in self.procs:
@@ -71,6 +92,8 @@ class Load:
             os.killpg(self.beside.pid, signal.SIGKILL)
         for p in self.procs:
             p.wait()
+        self.master.kill()
+        self.master.wait()
 
 
 class SimDeterminism(unittest.TestCase):
@@ -79,6 +102,8 @@ class SimDeterminism(unittest.TestCase):
         self.raw = []  # (stamp ns, bytes without seq) of the current timeline
         self.loop = {t: [] for t in LOOP_TOPICS}  # the same for the loop's topics
         self.diag = {}
+        # DETERMINISM_DUMP: every message in arrival order too, across resets (for a closer look by hand).
+        self.arrivals = [] if os.environ.get("DETERMINISM_DUMP") else None
         # First: rospy keeps one subscription per topic and process, with the queue size given last (gait/state).
         self.driver = TrialDriver()
         rospy.Subscriber("sim/ground_truth", rospy.AnyMsg, self.on_truth, queue_size=None, tcp_nodelay=True)
@@ -105,10 +130,14 @@ class SimDeterminism(unittest.TestCase):
     def on_truth(self, msg):
         with self.lock:
             self._append(self.raw, msg)
+            if self.arrivals is not None:
+                self.arrivals.append(("sim/ground_truth", self.raw[-1]))
 
     def on_loop(self, msg, topic):
         with self.lock:
             self._append(self.loop[topic], msg)
+            if self.arrivals is not None:
+                self.arrivals.append((topic, self.loop[topic][-1]))
 
     def on_diag(self, msg):
         for s in msg.status:
@@ -123,6 +152,8 @@ class SimDeterminism(unittest.TestCase):
 
     def run_trial(self, label):
         d = self.driver
+        if self.arrivals is not None:
+            self.arrivals.append(("trial", label))
         end = d.start_trial(PROFILE, START)
         t0 = time.monotonic()
         d.wait_until(end + 0.5)
@@ -138,6 +169,11 @@ class SimDeterminism(unittest.TestCase):
         with self.lock:
             run = [r for r in self.raw if r[0] <= end_ns]
             loop = {t: [r for r in v if r[0] <= end_ns] for t, v in self.loop.items()}
+        # One publisher: a second simulator on this master (e.g. another test's, through a port taken twice)
+        # would mix its ground truth into the run.
+        pubs = [n for topic, nodes in rosgraph.Master(rospy.get_name()).getSystemState()[0]
+                if topic == rospy.resolve_name("sim/ground_truth") for n in nodes]
+        self.assertEqual(len(pubs), 1, label + ": publishers of sim/ground_truth: %s" % pubs)
         digest = hashlib.sha256(b"".join(b for _, b in run)).hexdigest()
         print("RESULT %s: %d ground-truth messages to t = %.3f s, sha256 %s, %.1f s wall for the profile" % (
             label, len(run), end + 0.5, digest, wall))
@@ -172,7 +208,7 @@ class SimDeterminism(unittest.TestCase):
         parted = {t: self.first_difference(loop_a[t], loop_b[t]) for t in LOOP_TOPICS}
         if os.environ.get("DETERMINISM_DUMP"):  # for a closer look by hand (pickle of both runs' messages)
             with open(os.environ["DETERMINISM_DUMP"], "wb") as f:
-                pickle.dump({"a": a, "b": b, "loop_a": loop_a, "loop_b": loop_b}, f)
+                pickle.dump({"a": a, "b": b, "loop_a": loop_a, "loop_b": loop_b, "arrivals": self.arrivals}, f)
         print("loop topics: first difference between the runs (s; None: identical): %s" % parted)
         self.assertEqual(len(a), len(b), "runs of different length")
         first = next((i for i, (x, y) in enumerate(zip(a, b)) if x[1] != y[1]), None)

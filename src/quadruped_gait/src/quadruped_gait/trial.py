@@ -24,6 +24,7 @@ from geometry_msgs.msg import TwistStamped
 from quadruped_msgs.msg import GaitState
 from quadruped_msgs.srv import ScheduleCommands
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu
 from std_srvs.srv import Empty
 
 
@@ -47,7 +48,9 @@ class TrialDriver:
         self.wall_timeout = wall_timeout
         self.clock_ns = None  # last /clock [ns]
         self.state = None     # last /gait/state
-        self.schedule = rospy.ServiceProxy("gait/schedule_commands", ScheduleCommands, persistent=False)
+        # Persistent: after a /sim/reset the sim runs on at once; a new connection per call costs time then.
+        self.schedule = rospy.ServiceProxy("gait/schedule_commands", ScheduleCommands, persistent=True)
+        self.reset = rospy.ServiceProxy("sim/reset", Empty, persistent=True)
         rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=10, tcp_nodelay=True)
         rospy.Subscriber("gait/state", GaitState, self._on_state, queue_size=10)
         self.fallbacks = {}  # "<status name>: <key>" -> count, from /diagnostics
@@ -91,10 +94,27 @@ class TrialDriver:
                 raise TrialError("timed out (%.0f s wall) waiting for %s" % (self.wall_timeout, what))
             time.sleep(0.002)
 
-    def wait_for_stack(self, mode="standing"):
-        """Waits until /clock runs, the gait offers gait/schedule_commands and reports `mode` on /gait/state."""
+    def wait_for_stack(self, mode="standing", imu=True):
+        """Waits until /clock runs, the gait offers gait/schedule_commands and reports `mode` on /gait/state, and
+        (imu) the attitude filter publishes an orientation on /imu/data: it has been receiving the simulator's
+        samples for its whole start window. Without that a filter that connected late (a loaded machine) started
+        on a later sample after the next /sim/reset, and that trial was not the same trial."""
         self._wait(lambda: self.clock_ns is not None, "/clock")
         self._wait_for_schedule()
+        if imu:
+            oriented = []
+
+            def on_imu(m):
+                if isinstance(m, rospy.AnyMsg):  # rospy shares one subscription per topic: maybe a raw one
+                    m = Imu().deserialize(m._buff)
+                if m.orientation_covariance[0] >= 0.0:
+                    oriented.append(True)
+
+            sub = rospy.Subscriber("imu/data", Imu, on_imu, queue_size=10)
+            try:
+                self._wait(lambda: any(oriented), "an orientation on /imu/data (the attitude filter)")
+            finally:
+                sub.unregister()
         self._wait(lambda: self.state is not None and self.state.mode == mode, "/gait/state mode '%s'" % mode)
 
     def _wait_for_schedule(self):
@@ -107,9 +127,9 @@ class TrialDriver:
         """/sim/reset, then waits until the new timeline has run `settle` s of sim time: by then the gait has
         seen the stamp jump back and restarted (dropping the old timeline's scheduled commands), so commands
         sent from now on belong to the new timeline."""
-        rospy.wait_for_service("sim/reset", timeout=self.wall_timeout)
+        self.reset.wait_for_service(timeout=self.wall_timeout)
         before = self.clock_ns
-        rospy.ServiceProxy("sim/reset", Empty)()
+        self.reset()
         self._wait(lambda: self.clock_ns is not None and self.clock_ns < before, "/clock to jump back after /sim/reset")
         self._wait(lambda: self.clock_ns >= int(settle * 1e9), "/clock to reach %.2f s after the reset" % settle)
 
@@ -117,12 +137,14 @@ class TrialDriver:
         """restart() and send_profile(steps, start); if this process was too slow to send the profile before the
         sim got near its start (a loaded machine), restart and try again: every attempt is the same trial.
         Returns the profile's end [s]."""
+        self._wait_for_schedule()
         for attempt in range(attempts):
             self.restart()
             try:
                 return self.send_profile(steps, start)
             except TooLate as e:
-                rospy.logwarn("trial: %s; restarting (attempt %d of %d)", e, attempt + 2, attempts)
+                if attempt + 1 < attempts:
+                    rospy.logwarn("trial: %s; restarting (attempt %d of %d)", e, attempt + 2, attempts)
         raise TrialError("could not send the profile in time in %d attempts" % attempts)
 
     def wait_until(self, t):
@@ -163,7 +185,6 @@ class TrialDriver:
         TooLate if the sim is already within `lead` s of the start, or if the gait's reply says a command came
         after its cycle; TrialError if the gait refused one."""
         msgs, end = self.profile_messages(steps, start)
-        self._wait_for_schedule()
         if self.now() is None or self.now() > start - lead:
             raise TooLate("sim time %s s is not %.2f s before the profile start %.3f s" % (self.now(), lead, start))
         try:

@@ -243,12 +243,13 @@ def _stamps(entries):
 
 
 def _imu(entries):
-    # orientation_covariance[0] = -1 (REP-145): no orientation (the attitude filter still starting).
+    # orientation_covariance[0] = -1 (REP-145): no orientation (the attitude filter answers so while it starts).
+    first_answer = entries[0][0].header.stamp.to_nsec() if entries else None
     entries = [(m, rt) for m, rt in entries if m.orientation_covariance[0] >= 0.0]
     t = np.array([_stamp(m, rt) for m, rt in entries])
     q = np.array([(m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w) for m, _ in entries])
     ns = np.array([m.header.stamp.to_nsec() for m, _ in entries], dtype=np.int64)
-    return {"t": t, "q": q, "stamp_ns": ns}
+    return {"t": t, "q": q, "stamp_ns": ns, "first_answer_ns": first_answer}
 
 
 def _force(entries):
