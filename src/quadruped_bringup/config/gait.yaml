@@ -62,6 +62,27 @@ touchdown:
                            # (the body regains its height over the new ground; without it the servo sag ratchets
                            # the body down at every touchdown); 0: held as found
 
+# --- speed tracking (quadruped_gait README "Speed tracking"; not in the paper) ----------------------
+# Outer loop on the stance stroke: the body velocity estimated from the stance feet (FK of /joint_states, each
+# foot taken as fixed on the ground) is compared with the command; the integral of the relative error scales the
+# stroke velocity (eqs. 3, 9) by (1 + c). Feet that slip together read as tracking (the loop does not chase
+# a slip); stance feet that disagree drop the sample. Reset when standing.
+speed_tracking:
+  enable: true             # false: the stroke is the command (paper)
+  filter_time: 0.5         # [s] low-pass time constant of the estimated (and, the same, of the commanded) velocity
+  integral_time: 2.0       # [s] c grows by dt / integral_time x the relative speed error along the command
+  max_correction: 0.4      # [-] |c| <= this (stroke within (1 -+ 0.4) x command); the integral stops at it
+  min_speed: 0.03          # [m/s] below this command speed nothing is integrated
+  stance_margin: 0.1       # [-] fraction of each stance, at touchdown and at lift-off, not used in the estimate
+  slip_gate: 0.1           # [m/s] stance feet whose velocity estimates differ by more: sample dropped (slip)
+# Gait period by commanded speed |v|: Table 1's period up to speed_low, then shorter, linearly, reaching
+# period_ratio x period at speed_high and above (applied at a cycle boundary).
+period_schedule:
+  enable: true             # false: the period is `period` at every speed
+  speed_low: 0.15          # [m/s] at or below: `period` (Table 1)
+  speed_high: 0.30         # [m/s] at or above: period_ratio x period
+  period_ratio: 0.8        # [-] (0.1 - 1]
+
 # --- identical runs in the simulator (README "Identical runs") ------------------------------------
 lockstep: false            # true in the simulator's lockstep (sim.launch sets it): each /joint_states waits
                            # (held, not blocking) for the /imu/data of the same stamp; off on the robot

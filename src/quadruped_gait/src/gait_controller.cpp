@@ -72,6 +72,8 @@ void validateParams(const GaitParams& p)
   requireNonNegative(p.touchdown.max_extra_reach, "touchdown/max_extra_reach");
   requirePositive(p.touchdown.extend_speed, "touchdown/extend_speed");
   requireNonNegative(p.touchdown.return_rate, "touchdown/return_rate");
+  validateSpeedTrackingParams(p.speed_tracking);
+  validatePeriodScheduleParams(p.period_schedule);
 }
 
 const char* modeName(Mode mode)
@@ -102,6 +104,7 @@ GaitController::GaitController(const GaitParams& params, ForwardKinematics fk)
     phase_(params.period, params.pattern),
     filter_(params.limits, params.cmd_timeout),
     heading_(params.heading_gain, params.imu_timeout, params.heading_correction),
+    speed_(params.speed_tracking),
     step_height_(params.step_height),
     body_height_(params.body_height),
     body_height_target_(params.body_height)
@@ -306,15 +309,18 @@ bool GaitController::atNominal() const
 
 void GaitController::walkStep(double t, double dt, const LegJoints* measured, bool stopping)
 {
+  const PlanarTwist& cmd = filter_.output();
+  const double period = scheduledPeriod(params_.period_schedule, params_.period, cmd.v.norm());
+  if (period != phase_.period())
+    phase_.requestPeriod(period);  // at the next cycle boundary
   if (phase_.update(t) && pending_step_height_)
   {
     step_height_ = *pending_step_height_;
     pending_step_height_.reset();
   }
-  const PlanarTwist& cmd = filter_.output();
   const double omega = stopping ? cmd.w : heading_.update(t, dt, cmd.w);
   omega_d_ = std::clamp(omega, -params_.max_yaw_rate_demand, params_.max_yaw_rate_demand);
-  const Eigen::Vector2d& v = cmd.v;
+  const Eigen::Vector2d v = speed_.stroke(cmd.v);  // the command, corrected by the speed loop
   const double w = omega_d_;
   const double half_stance = 0.5 * phase_.stanceDuration();
   for (std::size_t i = 0; i < kLegs; ++i)
@@ -543,6 +549,39 @@ void GaitController::stepMode(double t, double dt, const LegJoints* measured)
   }
 }
 
+void GaitController::updateSpeedTracker(double dt, const LegJoints* measured, bool moving)
+{
+  if (!moving)
+  {
+    speed_.reset();  // standing (or sitting): the next walk starts from the plain command
+    return;
+  }
+  if (!params_.speed_tracking.enable)
+    return;
+  // FK of the measured feet in the middle part of their stance (not at touchdown or lift-off).
+  std::array<Eigen::Vector3d, kLegs> feet;
+  std::array<bool, kLegs> use{};
+  const double beta = phase_.pattern().duty_factor;
+  const double margin = params_.speed_tracking.stance_margin * beta;
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    feet[i] = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    const double phi = phase_.legPhase(i);
+    use[i] = phase_.running() && legs_[i].in_stance && phi >= margin && phi <= beta - margin;
+    if (!use[i] || measured == nullptr || !fk_)
+      continue;
+    try
+    {
+      feet[i] = fk_(i, (*measured)[i]);
+    }
+    catch (const std::invalid_argument&)
+    {
+      // NaN joint reading: unknown foot (the tracker skips it)
+    }
+  }
+  speed_.update(dt, filter_.output().v, omega_d_, feet, use);
+}
+
 void GaitController::updateOdometry(double t, double dt, bool moving)
 {
   // Commanded-velocity dead reckoning with the IMU yaw when fresh (docs/architecture.md, "Frames").
@@ -602,6 +641,7 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
   if (!moving)
     omega_d_ = 0.0;
   updateOdometry(t, dt, moving);
+  updateSpeedTracker(dt, measured, moving);
   const bool damp = updateAttitudeReference(t, dt);
   const bool compensate = moving && params_.servo_lag_compensation > 0.0 && have_planned_prev_ && dt > 0.0;
 

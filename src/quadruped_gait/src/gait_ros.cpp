@@ -119,6 +119,17 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.touchdown.max_extra_reach = required<double>(pnh, "touchdown/max_extra_reach");
   p.touchdown.extend_speed = required<double>(pnh, "touchdown/extend_speed");
   p.touchdown.return_rate = required<double>(pnh, "touchdown/return_rate");
+  p.speed_tracking.enable = required<bool>(pnh, "speed_tracking/enable");
+  p.speed_tracking.filter_time = required<double>(pnh, "speed_tracking/filter_time");
+  p.speed_tracking.integral_time = required<double>(pnh, "speed_tracking/integral_time");
+  p.speed_tracking.max_correction = required<double>(pnh, "speed_tracking/max_correction");
+  p.speed_tracking.min_speed = required<double>(pnh, "speed_tracking/min_speed");
+  p.speed_tracking.stance_margin = required<double>(pnh, "speed_tracking/stance_margin");
+  p.speed_tracking.slip_gate = required<double>(pnh, "speed_tracking/slip_gate");
+  p.period_schedule.enable = required<bool>(pnh, "period_schedule/enable");
+  p.period_schedule.speed_low = required<double>(pnh, "period_schedule/speed_low");
+  p.period_schedule.speed_high = required<double>(pnh, "period_schedule/speed_high");
+  p.period_schedule.period_ratio = required<double>(pnh, "period_schedule/period_ratio");
 
   // Nominal stance x, y: FK of the nominal joint angles (quadruped_description/config/nominal_stance.yaml).
   const auto stance = required<std::map<std::string, double>>(pnh, "nominal_stance");
@@ -794,6 +805,13 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("touchdown detection", gait_->params().touchdown.enable);
   stat.add("early touchdowns (loaded in swing)", gait_->earlyTouchdowns());
   stat.add("late touchdowns (searched below the plan)", gait_->lateTouchdowns());
+  const SpeedTracker& speed = gait_->speedTracker();
+  stat.add("speed tracking", speed.params().enable);
+  stat.add("speed tracking stroke gain correction", speed.correction());
+  stat.add("speed tracking correction at its bound", speed.saturated());
+  stat.add("speed tracking estimated vx [m/s]", speed.estimate().x());
+  stat.add("speed tracking samples dropped (stance feet disagree, NaN)", speed.rejectedSamples());
+  stat.add("period schedule", gait_->params().period_schedule.enable);
   stat.add("heading correction active", gait_->heading().active());
   stat.add("heading [rad]", gait_->heading().theta());
   stat.add("heading ref [rad]", gait_->heading().thetaRef());

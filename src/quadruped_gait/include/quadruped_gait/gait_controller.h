@@ -15,6 +15,7 @@
 #include "quadruped_gait/foot_trajectory.h"
 #include "quadruped_gait/heading.h"
 #include "quadruped_gait/phase_generator.h"
+#include "quadruped_gait/speed_tracker.h"
 
 namespace quadruped_gait
 {
@@ -77,6 +78,8 @@ struct GaitParams
   double attitude_reference_time = 1.0;  // [s] time constant of the reference (terrain) attitude
   double attitude_max_offset = 0.0;      // [m] limit of dz_i
   TouchdownParams touchdown;
+  SpeedTrackingParams speed_tracking;    // outer loop on the stance stroke (speed_tracker.h)
+  PeriodScheduleParams period_schedule;  // shorter period at high speed (speed_tracker.h)
 };
 // Throws std::invalid_argument naming the bad parameter.
 void validateParams(const GaitParams& params);
@@ -213,6 +216,11 @@ public:
   {
     return late_touchdowns_;
   }
+  // Speed tracking: stroke gain, estimate, rejected samples.
+  const SpeedTracker& speedTracker() const
+  {
+    return speed_;
+  }
   // Height offset [m] of each foot's held contact from the planned stance height (0 without detection).
   double touchdownOffset(std::size_t leg) const;
 
@@ -246,6 +254,7 @@ private:
   void updateLoads(const LegJoints* measured, const LegJoints* effort);
   bool loaded(std::size_t leg) const;                              // load above the threshold (false when unknown)
   double returnToPlan(double z, double planned, double dt) const;  // held height one cycle closer to the plan
+  void updateSpeedTracker(double dt, const LegJoints* measured, bool moving);  // after the cycle's step
 
   GaitParams params_;
   ForwardKinematics fk_;
@@ -253,6 +262,7 @@ private:
   CommandFilter filter_;
   HeadingController heading_;
   GaitOdometry odom_;
+  SpeedTracker speed_;
   std::array<Leg, kLegs> legs_{};
   std::array<Eigen::Vector3d, kLegs> interp_from_{};
   std::array<Eigen::Vector3d, kLegs> planned_prev_{};
