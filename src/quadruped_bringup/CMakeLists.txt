@@ -53,7 +53,7 @@ if(CATKIN_ENABLE_TESTING)
   # robot.launch emulate:=true: the real drivers against sim_node's emulated bus and load cell.
   add_rostest(test/robot_emulate.test)
   # Simulator walking trials (lockstep, fixed seed; sim + ik + gait + attitude), measured on /sim/ground_truth.
-  foreach(trial backward_010 forward_010 forward_020 left_005 right_005 rough_slope_long_stance
+  foreach(trial backward_010 forward_010 forward_020 forward_025 forward_030 left_005 right_005 rough_slope_long_stance
           stand_still turn_left_05 turn_right_05 walk_gait_005 pace_010)
     add_rostest(test/sim_${trial}.test)
   endforeach()

@@ -71,7 +71,10 @@ speed_tracking:
   enable: true             # false: the stroke is the command (paper)
   filter_time: 0.5         # [s] low-pass time constant of the estimated (and, the same, of the commanded) velocity
   integral_time: 2.0       # [s] c grows by dt / integral_time x the relative speed error along the command
-  max_correction: 0.4      # [-] |c| <= this (stroke within (1 -+ 0.4) x command); the integral stops at it
+  max_correction: 0.4      # [-] c <= this: stroke at most 1.4 x command; the integral stops at the bound
+  max_reduction: 0.0       # [-] c >= -this: stroke at least (1 - this) x command. 0: never shorter than the command,
+                           # because an estimate above the command is slip (the feet slide back, FK over-reads):
+                           # with 0.4 the walk preset slowed from 0.042 to 0.039 m/s at 0.05 (estimate 0.053)
   min_speed: 0.03          # [m/s] below this command speed nothing is integrated
   stance_margin: 0.1       # [-] fraction of each stance, at touchdown and at lift-off, not used in the estimate
   slip_gate: 0.1           # [m/s] stance feet whose velocity estimates differ by more: sample dropped (slip)

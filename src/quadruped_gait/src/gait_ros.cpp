@@ -123,6 +123,7 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.speed_tracking.filter_time = required<double>(pnh, "speed_tracking/filter_time");
   p.speed_tracking.integral_time = required<double>(pnh, "speed_tracking/integral_time");
   p.speed_tracking.max_correction = required<double>(pnh, "speed_tracking/max_correction");
+  p.speed_tracking.max_reduction = required<double>(pnh, "speed_tracking/max_reduction");
   p.speed_tracking.min_speed = required<double>(pnh, "speed_tracking/min_speed");
   p.speed_tracking.stance_margin = required<double>(pnh, "speed_tracking/stance_margin");
   p.speed_tracking.slip_gate = required<double>(pnh, "speed_tracking/slip_gate");

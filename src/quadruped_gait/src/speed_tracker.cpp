@@ -22,6 +22,7 @@ void validateSpeedTrackingParams(const SpeedTrackingParams& p)
   quadruped_common::requirePositive(p.filter_time, key("speed_tracking/filter_time"));
   quadruped_common::requirePositive(p.integral_time, key("speed_tracking/integral_time"));
   quadruped_common::requireInRange(p.max_correction, 0.0, 0.9, key("speed_tracking/max_correction"));
+  quadruped_common::requireInRange(p.max_reduction, 0.0, 0.9, key("speed_tracking/max_reduction"));
   quadruped_common::requirePositive(p.min_speed, key("speed_tracking/min_speed"));
   quadruped_common::requireInRange(p.stance_margin, 0.0, 0.45, key("speed_tracking/stance_margin"));
   quadruped_common::requirePositive(p.slip_gate, key("speed_tracking/slip_gate"));
@@ -45,11 +46,7 @@ void SpeedTracker::reset()
   v_cmd_f_.setZero();
   have_est_ = false;
   c_ = 0.0;
-}
-
-bool SpeedTracker::saturated() const
-{
-  return std::abs(c_) >= params_.max_correction - 1e-12;
+  clamped_ = false;
 }
 
 Eigen::Vector2d SpeedTracker::stroke(const Eigen::Vector2d& v_cmd) const
@@ -112,7 +109,9 @@ void SpeedTracker::update(double dt, const Eigen::Vector2d& v_cmd, double w,
   // Relative error along the command, clipped so one odd estimate cannot kick the integral.
   const double e = std::clamp((speed - v_est_.dot(v_cmd_f_) / speed) / speed, -1.0, 1.0);
   // Bounded integral: at the bound it stops growing (anti-windup) and leaves it as soon as the error turns.
-  c_ = std::clamp(c_ + dt / params_.integral_time * e, -params_.max_correction, params_.max_correction);
+  const double raw = c_ + dt / params_.integral_time * e;
+  c_ = std::clamp(raw, -params_.max_reduction, params_.max_correction);
+  clamped_ = c_ != raw;
 }
 
 void validatePeriodScheduleParams(const PeriodScheduleParams& p)

@@ -25,6 +25,7 @@ SpeedTrackingParams trackingParams()
   p.filter_time = 0.5;
   p.integral_time = 2.0;
   p.max_correction = 0.4;
+  p.max_reduction = 0.2;
   p.min_speed = 0.03;
   p.stance_margin = 0.1;
   p.slip_gate = 0.1;
@@ -104,6 +105,23 @@ TEST(SpeedTracker, OvershootLowersTheStroke)
   plant.gain = 1.1;
   plant.run(tracker, Eigen::Vector2d(0.15, 0.0), 30.0);
   EXPECT_NEAR(tracker.correction(), 1.0 / 1.1 - 1.0, 1e-3);
+}
+
+TEST(SpeedTracker, NoReductionAllowedKeepsTheCommandAsTheFloor)
+{
+  // The shipped setting (max_reduction 0): an over-reading estimate (slip) cannot shorten the stroke.
+  SpeedTrackingParams p = trackingParams();
+  p.max_reduction = 0.0;
+  SpeedTracker tracker(p);
+  Plant plant;
+  plant.gain = 1.3;
+  plant.run(tracker, Eigen::Vector2d(0.05, 0.0), 20.0);
+  EXPECT_EQ(tracker.correction(), 0.0);
+  EXPECT_TRUE(tracker.saturated());
+  plant.gain = 0.9;  // and it corrects upwards as soon as the filtered estimate falls below the command
+  plant.run(tracker, Eigen::Vector2d(0.05, 0.0), 2.0);
+  EXPECT_GT(tracker.correction(), 0.0);
+  EXPECT_FALSE(tracker.saturated());
 }
 
 TEST(SpeedTracker, BoundedAndNoWindup)

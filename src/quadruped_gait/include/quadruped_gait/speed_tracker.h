@@ -4,14 +4,16 @@
 // estimated from the stance feet (FK of the measured joints, each foot fixed on the ground: v = -dp/dt - w x p),
 // low-passed, and compared with the command low-passed the same way (same lag, so a ramp of the command is no
 // error). The relative error along the command is integrated into a stroke gain c: the stance feet are driven
-// at (1 + c) times the commanded velocity (eqs. 3 and 9 with that velocity). c is bounded (|c| <= max_correction,
-// the integral stops at the bound: anti-windup), frozen while the estimate is unusable, and reset on stop.
+// at (1 + c) times the commanded velocity (eqs. 3 and 9 with that velocity). c is bounded (-max_reduction <= c <=
+// max_correction, the integral stops at a bound: anti-windup), frozen while the estimate is unusable, and reset on
+// stop.
 //
 // Slip: a stance foot that slides moves in base_link as its servos put it, so the kinematic estimate reads the
 // stroke, not the ground: a slip shared by all stance feet reads as "tracking" and the loop does not raise the
-// stroke to chase it (no wind-up on ice; it also cannot correct a slip-caused loss). Stance feet that disagree
-// with each other by more than slip_gate (one slides, one grips) are not a valid measurement: that cycle's sample
-// is dropped and counted.
+// stroke to chase it (no wind-up on ice; it also cannot correct a slip-caused loss). Slip makes the estimate
+// over-read, never under-read, so an estimate above the command is not trusted to shorten the stroke unless
+// max_reduction > 0. Stance feet that disagree with each other by more than slip_gate (one slides, one grips) are
+// not a valid measurement: that cycle's sample is dropped and counted.
 //
 // ROS-free; inputs of this cycle only (deterministic in lockstep).
 #pragma once
@@ -30,7 +32,8 @@ struct SpeedTrackingParams
   bool enable = false;
   double filter_time = 0.5;     // [s] time constant of the low-pass on the estimated and the commanded velocity
   double integral_time = 2.0;   // [s] c grows by dt / integral_time times the relative speed error
-  double max_correction = 0.3;  // [-] |c| <= this: stroke speed within (1 +- max_correction) x command
+  double max_correction = 0.3;  // [-] c <= this: stroke speed at most (1 + max_correction) x command
+  double max_reduction = 0.0;   // [-] c >= -this: stroke speed at least (1 - max_reduction) x command
   double min_speed = 0.03;      // [m/s] below this (filtered) command speed the error is not integrated
   double stance_margin = 0.1;   // [-] fraction of the stance at each end not used (touchdown / lift-off transients)
   double slip_gate = 0.1;       // [m/s] stance feet whose velocities differ by more: the sample is dropped
@@ -76,7 +79,11 @@ public:
   {
     return rejected_;
   }
-  bool saturated() const;
+  // The last integration step was stopped by a bound (anti-windup active).
+  bool saturated() const
+  {
+    return clamped_;
+  }
 
 private:
   SpeedTrackingParams params_;
@@ -86,6 +93,7 @@ private:
   Eigen::Vector2d v_cmd_f_ = Eigen::Vector2d::Zero();
   bool have_est_ = false;
   double c_ = 0.0;
+  bool clamped_ = false;
   std::size_t rejected_ = 0;
 };
 
