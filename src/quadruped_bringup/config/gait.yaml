@@ -66,7 +66,8 @@ touchdown:
 # Outer loop on the stance stroke: the body velocity estimated from the stance feet (FK of /joint_states, each
 # foot taken as fixed on the ground) is compared with the command; the integral of the relative error scales the
 # stroke velocity (eqs. 3, 9) by (1 + c). Feet that slip together read as tracking (the loop does not chase
-# a slip); stance feet that disagree drop the sample. Reset when standing.
+# a slip); stance feet that disagree drop the sample. Reset when standing. On by default: every walking trial
+# passes with it (and period_schedule) on; flat 0.25 / 0.30 m/s tracked within 10 % (before: -22 / -27 %).
 speed_tracking:
   enable: true             # false: the stroke is the command (paper)
   filter_time: 0.5         # [s] low-pass time constant of the estimated (and, the same, of the commanded) velocity
@@ -79,7 +80,8 @@ speed_tracking:
   stance_margin: 0.1       # [-] fraction of each stance, at touchdown and at lift-off, not used in the estimate
   slip_gate: 0.1           # [m/s] stance feet whose velocity estimates differ by more: sample dropped (slip)
 # Gait period by commanded speed |v|: Table 1's period up to speed_low, then shorter, linearly, reaching
-# period_ratio x period at speed_high and above (applied at a cycle boundary).
+# period_ratio x period at speed_high and above (applied at a cycle boundary). Needed above about 0.2 m/s: there
+# the feet slip and the loop alone cannot see it (0.25 m/s: 0.19 m/s with the loop alone, 0.23 with the schedule).
 period_schedule:
   enable: true             # false: the period is `period` at every speed
   speed_low: 0.15          # [m/s] at or below: `period` (Table 1)
