@@ -61,6 +61,8 @@ if(CATKIN_ENABLE_TESTING)
   foreach(trial step_up_2cm step_down_2cm)
     add_rostest(test/sim_${trial}.test)
   endforeach()
+  # Posture and sway (issue 13): trot 0.15 m/s, sway with posture control off then on in one test (at most half).
+  add_rostest(test/sim_sway_015.test)
   # Simulator trials with the attitude filter in the loop (sim + ik + gait + attitude_node, lockstep).
   foreach(trial attitude_accuracy fig7_correction_off fig7_correction_on)
     add_rostest(test/sim_${trial}.test)

@@ -32,5 +32,6 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>dynamic_reconfigure</test_depend>
   <test_depend>quadruped_msgs</test_depend>
 </package>

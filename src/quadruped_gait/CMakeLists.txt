@@ -23,7 +23,7 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free core (gtest without a master).
 add_library(${PROJECT_NAME}_core src/command_filter.cpp src/command_schedule.cpp src/foot_trajectory.cpp
-                                 src/gait_controller.cpp src/heading.cpp src/phase_generator.cpp)
+                                 src/gait_controller.cpp src/heading.cpp src/phase_generator.cpp src/posture.cpp)
 target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -Werror)
 target_link_libraries(${PROJECT_NAME}_core ${quadruped_common_LIBRARIES})
@@ -63,7 +63,7 @@ catkin_install_python(PROGRAMS scripts/demo_walk.py scripts/teleop_key.py
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_gait_core test/test_main.cpp test/test_command_heading.cpp test/test_command_schedule.cpp
                    test/test_foot_trajectory.cpp test/test_gait_controller.cpp test/test_phase_generator.cpp
-                   test/test_touchdown.cpp)
+                   test/test_posture.cpp test/test_touchdown.cpp)
   target_compile_options(test_gait_core PRIVATE -Wall -Wextra -Werror)
   target_link_libraries(test_gait_core ${PROJECT_NAME}_core)
 endif()

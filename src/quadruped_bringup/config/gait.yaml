@@ -49,6 +49,25 @@ attitude:
   reference_time: 1.0      # [s] time constant of the reference attitude (a steady slope is kept)
   max_offset: 0.015        # [m] limit of each foot's dz
 
+# Posture and sway control (issue 13; quadruped_gait README "Posture and sway"; supersedes attitude/gain, which
+# must stay 0 when this is on). The foot targets are turned about base_link by u = attitude_gain e +
+# attitude_integral_gain integral(e), e = IMU roll/pitch minus the reference (level: 0; slope: the ground under the
+# stance feet, from their FK), and all feet are shifted so the body moves com_gain of the way toward the support
+# line of the diagonal pair that carries it next.
+posture:
+  enable: false            # TUNING
+  mode: level              # level: body level relative to gravity; slope: parallel to the ground under the feet
+  attitude_gain: 1.0       # kp [-]: 1 turns the feet by the whole measured attitude error; 0: no attitude feedback
+  attitude_integral_gain: 0.0  # ki [1/s]: integral of the error (a steady tilt, e.g. level mode on a slope); 0: off
+  max_correction: 0.1      # [rad] limit of the correction angle u about x and about y
+  max_rate: 2.0            # [rad/s] rate limit of u (a stale IMU fades the correction out at this rate)
+  ground_time_constant: 1.0  # [s] low-pass of the ground slope estimated from >= 3 stance feet (slope mode)
+  com_gain: 0.5            # [-] fraction of the offset from the COM (base_link origin) to the next support line that
+                           # the body is shifted by; 0: no shift
+  com_time_constant: 0.05  # [s] low-pass of that shift (the trot's four-foot overlap lasts (beta - 0.5) T = 0.05 s)
+  max_shift: 0.015         # [m] limit of the body shift (xy norm)
+  max_offset: 0.02         # [m] limit of each foot's total posture offset (norm)
+
 # --- touchdown detection from the measured joint torques (README "Touchdown detection") -------------
 # Load of a foot = vertical (base_link z) ground reaction -J^-T tau of its leg, from /joint_states effort.
 touchdown:

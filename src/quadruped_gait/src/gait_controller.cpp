@@ -72,6 +72,11 @@ void validateParams(const GaitParams& p)
   requireNonNegative(p.touchdown.max_extra_reach, "touchdown/max_extra_reach");
   requirePositive(p.touchdown.extend_speed, "touchdown/extend_speed");
   requireNonNegative(p.touchdown.return_rate, "touchdown/return_rate");
+  validatePostureParams(p.posture);
+  if (p.posture.enable && p.attitude_gain > 0.0)
+  {
+    throw std::invalid_argument("gait parameters posture/enable and attitude/gain > 0 exclude each other");
+  }
 }
 
 const char* modeName(Mode mode)
@@ -102,6 +107,7 @@ GaitController::GaitController(const GaitParams& params, ForwardKinematics fk)
     phase_(params.period, params.pattern),
     filter_(params.limits, params.cmd_timeout),
     heading_(params.heading_gain, params.imu_timeout, params.heading_correction),
+    posture_(params.posture),
     step_height_(params.step_height),
     body_height_(params.body_height),
     body_height_target_(params.body_height)
@@ -203,6 +209,18 @@ void GaitController::setHeadingCorrection(bool enabled)
 {
   heading_.setEnabled(enabled);
   params_.heading_correction = enabled;
+}
+
+void GaitController::setPostureEnabled(bool enabled)
+{
+  PostureParams p = params_.posture;
+  p.enable = enabled;
+  if (enabled && params_.attitude_gain > 0.0)
+  {
+    throw std::invalid_argument("gait parameters posture/enable and attitude/gain > 0 exclude each other");
+  }
+  posture_ = Posture(p);
+  params_.posture = p;
 }
 
 bool GaitController::requestSitDown(std::string& reason)
@@ -577,6 +595,27 @@ double GaitController::attitudeDampingOffset(const Eigen::Vector3d& p) const
       -params_.attitude_max_offset, params_.attitude_max_offset);
 }
 
+std::array<Eigen::Vector3d, kLegs> GaitController::postureOffsets(double t, const LegJoints* measured)
+{
+  PostureInput in;
+  const bool moving = mode_ == Mode::kWalking || mode_ == Mode::kStopping;
+  in.active = params_.posture.enable && (moving || mode_ == Mode::kStanding);
+  if (!in.active)
+    return posture_.update(t, in);  // zeros, state reset
+  in.attitude_valid = have_attitude_ && heading_.imuFresh(t);
+  in.roll = roll_;
+  in.pitch = pitch_;
+  const Eigen::Vector3d unknown = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < kLegs; ++i)
+  {
+    in.measured[i] = measuredFoot(i, measured, unknown);
+    in.planned[i] = legs_[i].p;
+    in.in_stance[i] = legs_[i].in_stance || legs_[i].contact;
+    in.phase[i] = moving ? phase_.legPhase(i) : 0.0;  // standing: no pair lifts next
+  }
+  return posture_.update(t, in);
+}
+
 Eigen::Vector3d GaitController::servoLagOffset(std::size_t leg, double dt) const
 {
   // tau dp/dt: the inverse of a first-order servo lag tau, so the real foot follows the plan.
@@ -604,6 +643,7 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
   updateOdometry(t, dt, moving);
   const bool damp = updateAttitudeReference(t, dt);
   const bool compensate = moving && params_.servo_lag_compensation > 0.0 && have_planned_prev_ && dt > 0.0;
+  const std::array<Eigen::Vector3d, kLegs> posture = postureOffsets(t, measured);
 
   FootTargets out;
   for (std::size_t i = 0; i < kLegs; ++i)
@@ -613,6 +653,7 @@ std::optional<FootTargets> GaitController::update(double t, const LegJoints* mea
       out.position[i] += servoLagOffset(i, dt);
     attitude_dz_[i] = damp ? attitudeDampingOffset(legs_[i].p) : 0.0;
     out.position[i].z() += attitude_dz_[i];
+    out.position[i] += posture[i];
     planned_prev_[i] = legs_[i].p;
     out.in_stance[i] = legs_[i].in_stance || legs_[i].contact;
     out.phase[i] = phase_.legPhase(i);

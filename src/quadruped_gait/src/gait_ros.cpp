@@ -119,6 +119,17 @@ GaitParams loadParams(const ros::NodeHandle& pnh, const quadruped_ik::LegKinemat
   p.touchdown.max_extra_reach = required<double>(pnh, "touchdown/max_extra_reach");
   p.touchdown.extend_speed = required<double>(pnh, "touchdown/extend_speed");
   p.touchdown.return_rate = required<double>(pnh, "touchdown/return_rate");
+  p.posture.enable = required<bool>(pnh, "posture/enable");
+  p.posture.mode = parsePostureMode(required<std::string>(pnh, "posture/mode"));
+  p.posture.attitude_gain = required<double>(pnh, "posture/attitude_gain");
+  p.posture.attitude_integral_gain = required<double>(pnh, "posture/attitude_integral_gain");
+  p.posture.max_correction = required<double>(pnh, "posture/max_correction");
+  p.posture.max_rate = required<double>(pnh, "posture/max_rate");
+  p.posture.ground_time_constant = required<double>(pnh, "posture/ground_time_constant");
+  p.posture.com_gain = required<double>(pnh, "posture/com_gain");
+  p.posture.com_time_constant = required<double>(pnh, "posture/com_time_constant");
+  p.posture.max_shift = required<double>(pnh, "posture/max_shift");
+  p.posture.max_offset = required<double>(pnh, "posture/max_offset");
 
   // Nominal stance x, y: FK of the nominal joint angles (quadruped_description/config/nominal_stance.yaml).
   const auto stance = required<std::map<std::string, double>>(pnh, "nominal_stance");
@@ -229,6 +240,7 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   config.step_height = params.step_height;
   config.body_height = params.body_height;
   config.heading_gain = params.heading_gain;
+  config.posture_enable = params.posture.enable;
   reconfigure_->updateConfig(config);
   reconfigure_->setCallback([this](GaitConfig& c, uint32_t level) {
     reconfigure(c, level);
@@ -268,6 +280,8 @@ void GaitRos::reconfigure(GaitConfig& c, uint32_t /*level*/)
     gait_->setStepHeight(c.step_height);
     gait_->setBodyHeight(c.body_height);
     gait_->setHeadingGain(c.heading_gain);
+    if (c.posture_enable != gait_->params().posture.enable)
+      gait_->setPostureEnabled(c.posture_enable);
   }
   catch (const std::invalid_argument& e)
   {
@@ -794,6 +808,10 @@ void GaitRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("touchdown detection", gait_->params().touchdown.enable);
   stat.add("early touchdowns (loaded in swing)", gait_->earlyTouchdowns());
   stat.add("late touchdowns (searched below the plan)", gait_->lateTouchdowns());
+  stat.add("posture", gait_->params().posture.enable ? postureModeName(gait_->params().posture.mode) : "off");
+  stat.add("posture correction roll, pitch [rad]", gait_->posture().correction().transpose());
+  stat.add("posture COM shift x, y [m]", gait_->posture().comShift().transpose());
+  stat.add("posture rejected attitude", gait_->posture().rejectedInputs());
   stat.add("heading correction active", gait_->heading().active());
   stat.add("heading [rad]", gait_->heading().theta());
   stat.add("heading ref [rad]", gait_->heading().thetaRef());

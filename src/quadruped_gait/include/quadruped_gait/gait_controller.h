@@ -15,6 +15,7 @@
 #include "quadruped_gait/foot_trajectory.h"
 #include "quadruped_gait/heading.h"
 #include "quadruped_gait/phase_generator.h"
+#include "quadruped_gait/posture.h"
 
 namespace quadruped_gait
 {
@@ -77,6 +78,7 @@ struct GaitParams
   double attitude_reference_time = 1.0;  // [s] time constant of the reference (terrain) attitude
   double attitude_max_offset = 0.0;      // [m] limit of dz_i
   TouchdownParams touchdown;
+  PostureParams posture;  // posture and sway control (posture.h); excludes attitude_gain > 0
 };
 // Throws std::invalid_argument naming the bad parameter.
 void validateParams(const GaitParams& params);
@@ -136,6 +138,7 @@ public:
   void setBodyHeight(double body_height);
   void setHeadingGain(double gain);
   void setHeadingCorrection(bool enabled);
+  void setPostureEnabled(bool enabled);  // at once; the posture state starts over
 
   // State.
   Mode mode() const
@@ -195,6 +198,10 @@ public:
   {
     return attitude_dz_;
   }
+  const Posture& posture() const
+  {
+    return posture_;
+  }
   const std::optional<FootTargets>& lastTargets() const
   {
     return targets_;
@@ -244,6 +251,7 @@ private:
   double attitudeDampingOffset(const Eigen::Vector3d& p) const;      // dz of a foot at p [m]
   Eigen::Vector3d servoLagOffset(std::size_t leg, double dt) const;  // tau dp/dt [m]
   void updateLoads(const LegJoints* measured, const LegJoints* effort);
+  std::array<Eigen::Vector3d, kLegs> postureOffsets(double t, const LegJoints* measured);
   bool loaded(std::size_t leg) const;                              // load above the threshold (false when unknown)
   double returnToPlan(double z, double planned, double dt) const;  // held height one cycle closer to the plan
 
@@ -253,6 +261,7 @@ private:
   CommandFilter filter_;
   HeadingController heading_;
   GaitOdometry odom_;
+  Posture posture_;
   std::array<Leg, kLegs> legs_{};
   std::array<Eigen::Vector3d, kLegs> interp_from_{};
   std::array<Eigen::Vector3d, kLegs> planned_prev_{};
