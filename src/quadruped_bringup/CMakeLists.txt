@@ -63,6 +63,10 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Posture and sway (issue 13): trot 0.15 m/s, sway with posture control off then on in one test (at most half).
   add_rostest(test/sim_sway_015.test)
+  # The rough slope with posture control on (test/posture_on.yaml), long stance and Table 1's trot.
+  foreach(trial rough_slope_long_stance_posture rough_slope_trot_posture)
+    add_rostest(test/sim_${trial}.test)
+  endforeach()
   # Simulator trials with the attitude filter in the loop (sim + ik + gait + attitude_node, lockstep).
   foreach(trial attitude_accuracy fig7_correction_off fig7_correction_on)
     add_rostest(test/sim_${trial}.test)

@@ -42,8 +42,9 @@ heading_correction: true   # close the yaw loop with /imu/data (false: open loop
 heading_gain: 2.0          # K_theta [1/s], omega_d = omega_cmd + K_theta wrap(theta_ref - theta) [Table 1]
 imu_timeout: 0.2           # [s] /imu/data older than this: walk open loop (diagnostics say so)
 
-# Body attitude damping from /imu/data roll and pitch (not in the paper): the foot targets are tilted
-# against the deviation of the body attitude from its low-passed value, dz_i = gain (y_i e_roll - x_i e_pitch).
+# Body attitude damping from /imu/data roll and pitch (not in the paper; superseded by posture/ below): the foot
+# targets are tilted against the deviation of the body attitude from its low-passed value,
+# dz_i = gain (y_i e_roll - x_i e_pitch).
 attitude:
   gain: 0.0                # [-] 1 cancels the measured deviation geometrically; 0: off
   reference_time: 1.0      # [s] time constant of the reference attitude (a steady slope is kept)
@@ -55,15 +56,22 @@ attitude:
 # stance feet, from their FK), and all feet are shifted so the body moves com_gain of the way toward the support
 # line of the diagonal pair that carries it next.
 posture:
-  enable: false            # TUNING
-  mode: level              # level: body level relative to gravity; slope: parallel to the ground under the feet
+  enable: false            # off by default: with it on, sim_forward_010 walks 0.1007 m/s against its recorded
+                           # 0.0951 +- 0.003 (closer to the command, but that existing trial fails), and the other
+                           # existing trials were not all run with it on. The posture trials enable it
+                           # (quadruped_bringup/test/posture_on.yaml, sim_sway_015 by dynamic_reconfigure).
+  mode: slope              # level: body level relative to gravity; slope: parallel to the ground under the feet.
+                           # slope: on the rough 5 deg slope level mode made the robot turn (0.05 rad/s, a heading
+                           # error of 0.47 rad the IMU did not see); slope mode walks straight there
   attitude_gain: 1.0       # kp [-]: 1 turns the feet by the whole measured attitude error; 0: no attitude feedback
+                           # (sim_sway_015, level mode, com_gain 0.3: kp 0 / 1 / 1.5: sway 0.47 / 0.29 / 0.24 deg)
   attitude_integral_gain: 0.0  # ki [1/s]: integral of the error (a steady tilt, e.g. level mode on a slope); 0: off
   max_correction: 0.1      # [rad] limit of the correction angle u about x and about y
   max_rate: 2.0            # [rad/s] rate limit of u (a stale IMU fades the correction out at this rate)
   ground_time_constant: 1.0  # [s] low-pass of the ground slope estimated from >= 3 stance feet (slope mode)
-  com_gain: 0.5            # [-] fraction of the offset from the COM (base_link origin) to the next support line that
-                           # the body is shifted by; 0: no shift
+  com_gain: 0.3            # [-] fraction of the offset from the COM (base_link origin) to the next support line that
+                           # the body is shifted by; 0: no shift (level mode, kp 1: com 0 / 0.3 / 0.5 / 1: sway 0.84 / 0.29 /
+                           # 0.69 / 1.25 deg; more than 0.3 overshoots)
   com_time_constant: 0.05  # [s] low-pass of that shift (the trot's four-foot overlap lasts (beta - 0.5) T = 0.05 s)
   max_shift: 0.015         # [m] limit of the body shift (xy norm)
   max_offset: 0.02         # [m] limit of each foot's total posture offset (norm)
