@@ -56,9 +56,9 @@ attitude:
 # stance feet, from their FK), and all feet are shifted so the body moves com_gain of the way toward the support
 # line of the diagonal pair that carries it next.
 posture:
-  enable: false            # off by default: with it on, sim_forward_010 walks 0.1007 m/s against its recorded
-                           # 0.0951 +- 0.003 (closer to the command, but that existing trial fails), and the other
-                           # existing trials were not all run with it on. The posture trials enable it
+  enable: false            # off by default: with it on, sim_forward_010 / sim_forward_020 walk 0.1007 / 0.1985 m/s
+                           # against their recorded 0.0951 / 0.1775 +- 0.003 (closer to the command, but those existing
+                           # trials fail; quadruped_gait README "Posture and sway"). The posture trials enable it
                            # (quadruped_bringup/test/posture_on.yaml, sim_sway_015 by dynamic_reconfigure).
   mode: slope              # level: body level relative to gravity; slope: parallel to the ground under the feet.
                            # slope: on the rough 5 deg slope level mode made the robot turn (0.05 rad/s, a heading
