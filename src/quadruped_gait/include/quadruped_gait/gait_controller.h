@@ -16,6 +16,7 @@
 #include "quadruped_gait/heading.h"
 #include "quadruped_gait/phase_generator.h"
 #include "quadruped_gait/speed_tracker.h"
+#include "quadruped_gait/posture.h"
 
 namespace quadruped_gait
 {
@@ -80,6 +81,7 @@ struct GaitParams
   TouchdownParams touchdown;
   SpeedTrackingParams speed_tracking;    // outer loop on the stance stroke (speed_tracker.h)
   PeriodScheduleParams period_schedule;  // shorter period at high speed (speed_tracker.h)
+  PostureParams posture;  // posture and sway control (posture.h); excludes attitude_gain > 0
 };
 // Throws std::invalid_argument naming the bad parameter.
 void validateParams(const GaitParams& params);
@@ -139,6 +141,7 @@ public:
   void setBodyHeight(double body_height);
   void setHeadingGain(double gain);
   void setHeadingCorrection(bool enabled);
+  void setPostureEnabled(bool enabled);  // at once; the posture state starts over
 
   // State.
   Mode mode() const
@@ -198,6 +201,10 @@ public:
   {
     return attitude_dz_;
   }
+  const Posture& posture() const
+  {
+    return posture_;
+  }
   const std::optional<FootTargets>& lastTargets() const
   {
     return targets_;
@@ -252,6 +259,7 @@ private:
   double attitudeDampingOffset(const Eigen::Vector3d& p) const;      // dz of a foot at p [m]
   Eigen::Vector3d servoLagOffset(std::size_t leg, double dt) const;  // tau dp/dt [m]
   void updateLoads(const LegJoints* measured, const LegJoints* effort);
+  std::array<Eigen::Vector3d, kLegs> postureOffsets(double t, const LegJoints* measured);
   bool loaded(std::size_t leg) const;                              // load above the threshold (false when unknown)
   double returnToPlan(double z, double planned, double dt) const;  // held height one cycle closer to the plan
   void updateSpeedTracker(double dt, const LegJoints* measured, bool moving);  // after the cycle's step
@@ -263,6 +271,7 @@ private:
   HeadingController heading_;
   GaitOdometry odom_;
   SpeedTracker speed_;
+  Posture posture_;
   std::array<Leg, kLegs> legs_{};
   std::array<Eigen::Vector3d, kLegs> interp_from_{};
   std::array<Eigen::Vector3d, kLegs> planned_prev_{};
