@@ -54,31 +54,38 @@ class Load:
         for _ in range(os.cpu_count() or 1):
             self.procs.append(subprocess.Popen([sys.executable, "-c", hog]))
         env = dict(os.environ)
-        self.master, env["ROS_MASTER_URI"] = self.own_master(env)
+        # `timeout`: the robot beside and its master end by themselves if this test is killed (a rostest time
+        # limit) before stop(); orphaned, they loaded every later test and served their topics.
+        self.limit = ["timeout", "%d" % int(seconds)]
+        self.master, env["ROS_MASTER_URI"] = self.own_master(env, self.limit)
         # Its own process group: stop() ends the roslaunch and everything it started.
         self.beside = subprocess.Popen(
-            ["roslaunch", "--no-summary", "quadruped_bringup", "sim.launch", "demo:=true", "real_time_factor:=0.0"],
+            self.limit + ["roslaunch", "--no-summary", "quadruped_bringup", "sim.launch", "demo:=true",
+                          "real_time_factor:=0.0"],
             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
 
     @staticmethod
-    def own_master(env):
+    def own_master(env, limit):
         """A master of its own on a free port. `roslaunch -p PORT` joins whatever master already answers there:
         once another test's master took the port between free_port() and roslaunch, and the robot beside then
         published its /sim/ground_truth on that test's master."""
         for _ in range(10):
             port = free_port()
             uri = "http://127.0.0.1:%d" % port
-            master = subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
-                                      stderr=subprocess.DEVNULL, start_new_session=True)
+            master = subprocess.Popen(limit + ["rosmaster", "--core", "-p", str(port)], env=env,
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
             end = time.monotonic() + 20.0
             while time.monotonic() < end and master.poll() is None:
                 try:
-                    if rosgraph.Master("/test_sim_determinism_load", master_uri=uri).getPid() == master.pid:
+                    pid = rosgraph.Master("/test_sim_determinism_load", master_uri=uri).getPid()
+                    with open("/proc/%d/stat" % pid) as f:
+                        parent = int(f.read().rsplit(")", 1)[1].split()[1])
+                    if parent == master.pid:  # the rosmaster that `timeout` started
                         return master, uri
                 except Exception:  # not up yet, or another process answers on the port
                     pass
                 time.sleep(0.1)
-            master.kill()
+            os.killpg(master.pid, signal.SIGKILL)
             master.wait()
         raise RuntimeError("no free port for the second robot's master")
 
@@ -92,7 +99,7 @@ class Load:
             os.killpg(self.beside.pid, signal.SIGKILL)
         for p in self.procs:
             p.wait()
-        self.master.kill()
+        os.killpg(self.master.pid, signal.SIGTERM)
         self.master.wait()
 
 
