@@ -15,8 +15,8 @@
 #include "quadruped_gait/foot_trajectory.h"
 #include "quadruped_gait/heading.h"
 #include "quadruped_gait/phase_generator.h"
-#include "quadruped_gait/speed_tracker.h"
 #include "quadruped_gait/posture.h"
+#include "quadruped_gait/speed_tracker.h"
 
 namespace quadruped_gait
 {
@@ -81,7 +81,7 @@ struct GaitParams
   TouchdownParams touchdown;
   SpeedTrackingParams speed_tracking;    // outer loop on the stance stroke (speed_tracker.h)
   PeriodScheduleParams period_schedule;  // shorter period at high speed (speed_tracker.h)
-  PostureParams posture;  // posture and sway control (posture.h); excludes attitude_gain > 0
+  PostureParams posture;                 // posture and sway control (posture.h); excludes attitude_gain > 0
 };
 // Throws std::invalid_argument naming the bad parameter.
 void validateParams(const GaitParams& params);
