@@ -77,6 +77,7 @@ if(CATKIN_ENABLE_TESTING)
   # (The processes variant once differed from t = 0.0099 s after the reset: an answer to a state from before
   # the reset, still in flight, was applied; sim_node now drops it.)
   add_rostest(test/sim_determinism_processes.test)
-  # sim_determinism_nodelets.test is run by hand for now: in a full run beside a second full run (two CI runs at
-  # once) its two runs differed from t = 2.51 s; it passed in the quieter runs before (open, issue 9).
+  # The nodelet variant (ik, gait and the filter in one manager). It once differed from t = 2.51 s beside a second
+  # full run: the robot beside had joined another master (quadruped_gait README "Identical runs").
+  add_rostest(test/sim_determinism_nodelets.test)
 endif()
