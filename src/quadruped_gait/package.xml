@@ -27,6 +27,7 @@
   <depend>visualization_msgs</depend>
 
   <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rospy</exec_depend>
 

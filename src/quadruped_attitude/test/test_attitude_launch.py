@@ -39,6 +39,8 @@ class AttitudeLaunchTest(unittest.TestCase):
         with lock:
             self.assertGreater(len(out), 100, 'no /imu/data')
             q = out[-1].orientation
+            # An orientation (not the start window's "none", which also carries the identity quaternion).
+            self.assertGreaterEqual(out[-1].orientation_covariance[0], 0.0)
             self.assertAlmostEqual(q.w, 1.0, delta=1e-3)  # simulated chip level, field along +y
             self.assertEqual(out[-1].header.frame_id, 'imu_link')
             levels = {n: (s.level, s.message) for n, s in diag.items() if n.endswith(('attitude', 'mpu9250'))}

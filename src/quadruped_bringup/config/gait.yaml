@@ -56,9 +56,10 @@ attitude:
 # stance feet, from their FK), and all feet are shifted so the body moves com_gain of the way toward the support
 # line of the diagonal pair that carries it next.
 posture:
-  enable: false            # off by default: with it on, sim_forward_010 / sim_forward_020 walk 0.1007 / 0.1985 m/s
-                           # against their recorded 0.0951 / 0.1775 +- 0.003 (closer to the command, but those existing
-                           # trials fail; quadruped_gait README "Posture and sway"). The posture trials enable it
+  enable: false            # off by default: with it on (speed tracking off), sim_forward_010 / sim_forward_020 walked
+                           # 0.1007 / 0.1985 m/s against their then recorded 0.0951 / 0.1775 +- 0.003 (now 0.1015 /
+                           # 0.1884 with speed tracking): turning it on means re-recording the trials with it
+                           # (quadruped_gait README "Posture and sway"). The posture trials enable it
                            # (quadruped_bringup/test/posture_on.yaml, sim_sway_015 by dynamic_reconfigure).
   mode: slope              # level: body level relative to gravity; slope: parallel to the ground under the feet.
                            # slope: on the rough 5 deg slope level mode made the robot turn (0.05 rad/s, a heading

@@ -127,6 +127,7 @@ class GaitCmdHoldTest(unittest.TestCase):
     def test_schedule_service(self):
         rospy.wait_for_service("gait/schedule_commands", timeout=30.0)
         schedule = rospy.ServiceProxy("gait/schedule_commands", ScheduleCommands)
+
         def cmd(stamp, vx=0.0):
             m = TwistStamped()
             m.header.stamp = stamp

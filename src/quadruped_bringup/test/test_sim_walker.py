@@ -181,10 +181,10 @@ class SimFollow(unittest.TestCase):
         of the old timeline still on its way when the gait restarts is dropped by the gait (over 1 s ahead of the
         stream), so the old timeline must have passed 2 s."""
         d = self.driver
-        # The stack is up (all its nodes start over together at the reset): /clock runs, the gait listens on
-        # cmd_vel_stamped and reports a mode (any: before the reset the walker may already be pulling it).
-        d.wait_for(lambda: d.now() is not None and d.pub.get_num_connections() > 0 and d.state is not None,
-                   "/clock, gait_node on cmd_vel_stamped and /gait/state")
+        # The stack is up (all its nodes start over together at the reset): /clock runs, the gait is there, the
+        # attitude filter publishes an orientation, and the gait reports a mode (any: before the reset the walker
+        # may already be pulling it).
+        d.wait_for_stack(mode=None)
         # ... and the follower and the mux: the mux forwards the follower's commands.
         d.wait_for(lambda: "follower" in self.active and self.cmds, "command_mux forwarding force_follower")
         d.wait_until(2.0)

@@ -231,7 +231,6 @@ void DynamixelNode::loop()
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
     const ros::Time stamp = ros::Time::now();  // the read starts now: /joint_states is stamped at the read
     bool sit = false;
-    Clock::time_point written, published;
     try
     {
       std::lock_guard<std::mutex> lock(driver_mutex_);
@@ -239,9 +238,18 @@ void DynamixelNode::loop()
       sit = r.request_sit_down;
       if (!r.event.empty())
         ROS_WARN("dynamixel_node: %s", r.event.c_str());
-      written = Clock::now();  // the cycle reads, then writes the goals
+      const auto written = Clock::now();  // the cycle reads, then writes the goals
+      {
+        // Before publishing: a fast answer (a nodelet in this process) looks its read up in the ring at once.
+        std::lock_guard<std::mutex> stats(stats_mutex_);
+        if (have_cmd)
+          for (const PublishedRead& p : recent_reads_)
+            if (p.stamp == cmd_stamp && !p.stamp.isZero())
+              read_to_write_.add(std::chrono::duration<double>(written - p.read_start).count());
+        recent_reads_[next_read_slot_] = PublishedRead{stamp, t0, Clock::now()};
+        next_read_slot_ = (next_read_slot_ + 1) % recent_reads_.size();
+      }
       publish(stamp);
-      published = Clock::now();
     }
     catch (const std::exception& e)
     {
@@ -261,13 +269,7 @@ void DynamixelNode::loop()
     timespec cpu1{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
     {
-      std::lock_guard<std::mutex> lock(stats_mutex_);  // once per cycle, outside the bus lock
-      if (have_cmd)
-        for (const PublishedRead& p : recent_reads_)
-          if (p.stamp == cmd_stamp && !p.stamp.isZero())
-            read_to_write_.add(std::chrono::duration<double>(written - p.read_start).count());
-      recent_reads_[next_read_slot_] = PublishedRead{stamp, t0, published};
-      next_read_slot_ = (next_read_slot_ + 1) % recent_reads_.size();
+      std::lock_guard<std::mutex> lock(stats_mutex_);
       cycle_cpu_.add(static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
                      1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec));
       ++cycles_since_report_;

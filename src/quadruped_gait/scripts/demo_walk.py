@@ -6,7 +6,7 @@ Each step is (duration [s], vx [m/s], vy [m/s], wz [rad/s]); override with the ~
 (cmd_vel_stamped, sim time; quadruped_gait.trial), so every step starts at a defined cycle.
 """
 import rospy
-from quadruped_gait.trial import TooLate, TrialDriver, TrialError
+from quadruped_gait.trial import Late, TooLate, TrialDriver, TrialError
 
 DEFAULT_SCRIPT = [
     [3.0, 0.0, 0.0, 0.0],
@@ -31,6 +31,10 @@ def main():
         rospy.loginfo("demo_walk: script of %d steps from t = %.2f s", len(script), start)
         try:
             end = driver.send_profile(script, start, lead=0.2)
+        except Late as e:
+            # Scheduled, a few commands one cycle late: a demo goes on (sending it again would run it twice).
+            rospy.logwarn("demo_walk: %s", e)
+            end = start + sum(step[0] for step in script)
         except TooLate:
             start = driver.now() + LEAD  # this process was slow (a loaded machine): start a little later
             continue

@@ -264,9 +264,14 @@ GaitRos::GaitRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), 
   diagnostics_.add("gait", this, &GaitRos::diagnose);
   diagnostics_.add(*rate_);
 
-  // Before the subscribers: their callbacks (other threads in a nodelet manager) may start the timer.
-  imu_wait_timer_ = nh_.createWallTimer(ros::WallDuration(lockstep_imu_wait_), &GaitRos::imuWaitTimeout, this,
-                                        true /* oneshot */, false /* autostart */);
+  // The wall bound of a held cycle: a periodic check of its deadline, never stopped or restarted. Stopping a roscpp
+  // timer waits for its running callback, which waits for mutex_: under mutex_ (where a cycle is held or released)
+  // that deadlocks the multi-threaded nodelet.
+  if (lockstep_)
+  {
+    imu_wait_timer_ = nh_.createWallTimer(ros::WallDuration(std::min(0.05, 0.25 * lockstep_imu_wait_)),
+                                          &GaitRos::imuWaitTimeout, this);
+  }
   joint_sub_ =
       nh_.subscribe("joint_states", 10, &GaitRos::jointStatesCallback, this, ros::TransportHints().tcpNoDelay());
   cmd_sub_ = nh_.subscribe("cmd_vel", 10, &GaitRos::cmdVelCallback, this);
@@ -301,6 +306,8 @@ void GaitRos::reconfigure(GaitConfig& c, uint32_t /*level*/)
   {
     ROS_ERROR("gait: reconfigure rejected: %s", e.what());
   }
+  // The reply says what is in use: a refused posture switch stays off (the others apply at a cycle boundary).
+  c.posture_enable = gait_->params().posture.enable;
 }
 
 bool GaitRos::extractJoints(const sensor_msgs::JointState& msg, LegJoints& joints)
@@ -340,7 +347,6 @@ void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
     {
       // Time jumped back (simulator reset) while a cycle was held: it belongs to the old timeline, which the
       // restart drops (as its scheduled commands); running it now would count a fallback that is none.
-      imu_wait_timer_.stop();
       pending_.reset();
     }
     if (pending_)
@@ -356,8 +362,7 @@ void GaitRos::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
       pending_ = PendingCycle{msg, stamp};
       imu_waits_ += wait_imu ? 1 : 0;
       cmd_waits_ += wait_cmd ? 1 : 0;
-      imu_wait_timer_.stop();
-      imu_wait_timer_.start();
+      hold_deadline_ = ros::WallTime::now() + ros::WallDuration(lockstep_imu_wait_);
     }
     else
     {
@@ -427,8 +432,8 @@ void GaitRos::finishCycle(const CycleMessages& messages)
 
 bool GaitRos::imuLive(const ros::Time& stamp) const
 {
-  // The attitude filter answers every /imu/data_raw once initialised; before that (and after a reset, when
-  // the last sample is from the old timeline) there is nothing to wait for.
+  // The attitude filter answers every /imu/data_raw (without an orientation while it starts); before its first
+  // answer, and after a reset while the last sample is from the old timeline, there is nothing to wait for.
   return have_imu_stamp_ && std::abs((stamp - last_imu_stamp_).toSec()) <= gait_->params().imu_timeout;
 }
 
@@ -454,7 +459,6 @@ bool GaitRos::heldCycleReady() const
 
 bool GaitRos::runHeldCycle(CycleMessages& messages)
 {
-  imu_wait_timer_.stop();
   const PendingCycle p = *pending_;
   pending_.reset();
   return runCycle(*p.msg, p.stamp, messages);
@@ -679,11 +683,24 @@ void GaitRos::imuCallback(const sensor_msgs::Imu::ConstPtr& msg)
     if (msg->orientation_covariance[0] < 0.0)
     {
       ++imu_without_orientation_;
+      // The filter starts in init_duration (0.5 s); far longer means raw data on this topic (wiring).
+      constexpr double kNoOrientationWarn = 2.0;  // [s]
+      if (!unoriented_since_)
+        unoriented_since_ = t;
+      else if (t - *unoriented_since_ > kNoOrientationWarn)
+        ROS_WARN_THROTTLE(5.0,
+                          "gait: %s has carried no orientation for %.1f s (raw data on this topic?): heading open "
+                          "loop",
+                          imu_sub_.getTopic().c_str(), t - *unoriented_since_);
     }
-    else if (!gait_->setImuOrientation(t, q.w, q.x, q.y, q.z))
+    else
     {
-      ++rejected_imu_;
-      ROS_WARN_THROTTLE(5.0, "gait: /imu/data with an invalid orientation ignored");
+      unoriented_since_.reset();
+      if (!gait_->setImuOrientation(t, q.w, q.x, q.y, q.z))
+      {
+        ++rejected_imu_;
+        ROS_WARN_THROTTLE(5.0, "gait: /imu/data with an invalid orientation ignored");
+      }
     }
     // Even a rejected sample is the answer a held cycle waits for.
     last_imu_stamp_ = ros::Time(t);
@@ -705,7 +722,7 @@ void GaitRos::imuWaitTimeout(const ros::WallTimerEvent& /*event*/)
   bool have = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!pending_)
+    if (!pending_ || ros::WallTime::now() < hold_deadline_)
     {
       return;
     }

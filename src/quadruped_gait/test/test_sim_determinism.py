@@ -45,6 +45,15 @@ def free_port():
     return port
 
 
+def kill_group(proc, sig):
+    """Signals proc's process group (its own session) unless it is gone already (e.g. `timeout` expired)."""
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
 class Load:
     """A CPU hog per core and a second simulated robot (own master), stopped by stop()."""
 
@@ -85,8 +94,7 @@ class Load:
                 except Exception:  # not up yet, or another process answers on the port
                     pass
                 time.sleep(0.1)
-            os.killpg(master.pid, signal.SIGKILL)
-            master.wait()
+            kill_group(master, signal.SIGKILL)
         raise RuntimeError("no free port for the second robot's master")
 
     def stop(self):
@@ -96,11 +104,10 @@ class Load:
             os.killpg(self.beside.pid, signal.SIGINT)
             self.beside.wait(timeout=30)
         except (ProcessLookupError, subprocess.TimeoutExpired):
-            os.killpg(self.beside.pid, signal.SIGKILL)
+            kill_group(self.beside, signal.SIGKILL)
         for p in self.procs:
             p.wait()
-        os.killpg(self.master.pid, signal.SIGTERM)
-        self.master.wait()
+        kill_group(self.master, signal.SIGTERM)
 
 
 class SimDeterminism(unittest.TestCase):
@@ -111,7 +118,8 @@ class SimDeterminism(unittest.TestCase):
         self.diag = {}
         # DETERMINISM_DUMP: every message in arrival order too, across resets (for a closer look by hand).
         self.arrivals = [] if os.environ.get("DETERMINISM_DUMP") else None
-        # First: rospy keeps one subscription per topic and process, with the queue size given last (gait/state).
+        # First: rospy keeps one subscription per topic and process; a later subscriber's queue_size=None does not
+        # change the queue (gait/state keeps TrialDriver's size, so that topic's report may miss messages).
         self.driver = TrialDriver()
         rospy.Subscriber("sim/ground_truth", rospy.AnyMsg, self.on_truth, queue_size=None, tcp_nodelay=True)
         for topic in LOOP_TOPICS:

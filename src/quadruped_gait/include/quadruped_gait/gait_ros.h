@@ -126,6 +126,7 @@ private:
   std::size_t incomplete_joint_states_ = 0;
   std::size_t rejected_imu_ = 0;
   std::size_t imu_without_orientation_ = 0;  // REP-145 "no orientation" (the filter starting)
+  std::optional<double> unoriented_since_;   // [s] stamp of the first of the current run of such samples
   // /estop (latched): while true the command is zero and walking is disabled; ~enable_walking is
   // remembered separately so that releasing the e-stop restores what the service last asked for.
   bool estop_ = false;
@@ -136,7 +137,8 @@ private:
   double lockstep_imu_lag_ = 0.0;   // [s] ~lockstep_imu_lag plus half a control period
   CommandSchedule schedule_;
   std::optional<PendingCycle> pending_;
-  ros::WallTimer imu_wait_timer_;
+  ros::WallTimer imu_wait_timer_;  // lockstep: checks the held cycle's hold_deadline_ (periodic)
+  ros::WallTime hold_deadline_;
   ros::Time last_imu_stamp_;
   bool have_imu_stamp_ = false;
   bool have_cycle_ = false;

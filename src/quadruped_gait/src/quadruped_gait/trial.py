@@ -38,7 +38,12 @@ class TrialError(RuntimeError):
 
 
 class TooLate(TrialError):
-    pass
+    """The profile was not sent: the sim was already too close to its start."""
+
+
+class Late(TooLate):
+    """The profile was scheduled, but some commands came after their cycle (applied at the next one): only a
+    restart (start_trial) makes that the same trial again."""
 
 
 class TrialDriver:
@@ -95,7 +100,8 @@ class TrialDriver:
             time.sleep(0.002)
 
     def wait_for_stack(self, mode="standing", imu=True):
-        """Waits until /clock runs, the gait offers gait/schedule_commands and reports `mode` on /gait/state, and
+        """Waits until /clock runs, the gait offers gait/schedule_commands and reports `mode` (None: any) on
+        /gait/state, and
         (imu) the attitude filter publishes an orientation on /imu/data: it has been receiving the simulator's
         samples for its whole start window. Without that a filter that connected late (a loaded machine) started
         on a later sample after the next /sim/reset, and that trial was not the same trial."""
@@ -115,7 +121,20 @@ class TrialDriver:
                 self._wait(lambda: any(oriented), "an orientation on /imu/data (the attitude filter)")
             finally:
                 sub.unregister()
-        self._wait(lambda: self.state is not None and self.state.mode == mode, "/gait/state mode '%s'" % mode)
+        self._wait(lambda: self.state is not None and (mode is None or self.state.mode == mode),
+                   "/gait/state mode '%s'" % (mode or "any"))
+
+    @staticmethod
+    def _call(proxy, name, srv_type, **request):
+        """Calls a persistent proxy; if its connection broke (the node restarted), once more on a new one.
+        Returns (the proxy in use, the reply)."""
+        try:
+            return proxy, proxy(**request)
+        except rospy.ServiceException:
+            proxy.close()
+            proxy = rospy.ServiceProxy(name, srv_type, persistent=True)
+            proxy.wait_for_service(timeout=10.0)
+            return proxy, proxy(**request)
 
     def _wait_for_schedule(self):
         try:
@@ -129,7 +148,7 @@ class TrialDriver:
         sent from now on belong to the new timeline."""
         self.reset.wait_for_service(timeout=self.wall_timeout)
         before = self.clock_ns
-        self.reset()
+        self.reset = self._call(self.reset, "sim/reset", Empty)[0]
         self._wait(lambda: self.clock_ns is not None and self.clock_ns < before, "/clock to jump back after /sim/reset")
         self._wait(lambda: self.clock_ns >= int(settle * 1e9), "/clock to reach %.2f s after the reset" % settle)
 
@@ -188,13 +207,13 @@ class TrialDriver:
         if self.now() is None or self.now() > start - lead:
             raise TooLate("sim time %s s is not %.2f s before the profile start %.3f s" % (self.now(), lead, start))
         try:
-            reply = self.schedule(commands=msgs)
+            self.schedule, reply = self._call(self.schedule, "gait/schedule_commands", ScheduleCommands, commands=msgs)
         except rospy.ServiceException as e:
             raise TrialError("gait/schedule_commands failed: %s" % e)
         if reply.rejected or reply.dropped:
             raise TrialError("the gait refused %d of %d commands (%d non-finite, %d too far ahead)" % (
                 reply.rejected + reply.dropped, len(msgs), reply.rejected, reply.dropped))
         if reply.late:
-            raise TooLate("%d of %d commands came after their cycle (the gait was at %.4f s)" % (
+            raise Late("%d of %d commands came after their cycle (the gait was at %.4f s)" % (
                 reply.late, len(msgs), reply.last_cycle))
         return end
