@@ -55,8 +55,10 @@ if(CATKIN_ENABLE_TESTING)
   # robot.launch emulate:=true: the real drivers against sim_node's emulated bus and load cell.
   add_rostest(test/robot_emulate.test)
   # Simulator walking trials (lockstep, fixed seed; sim + ik + gait + attitude), measured on /sim/ground_truth.
-  foreach(trial backward_010 forward_010 forward_020 forward_025 forward_030 left_005 right_005 rough_slope_long_stance
-          stand_still turn_left_05 turn_right_05 walk_gait_005 pace_010)
+  # Run by hand, to keep the suite under 20 min on 2 cores (README "Tests"): sim_forward_025 (sim_forward_030 is the
+  # top speed), the mirror images sim_right_005 and sim_turn_right_05, sim_rough_slope_long_stance_posture.
+  foreach(trial backward_010 forward_010 forward_020 forward_030 left_005 rough_slope_long_stance stand_still
+          turn_left_05 walk_gait_005 pace_010)
     add_rostest(test/sim_${trial}.test)
   endforeach()
   # Trot 0.10 m/s across a 2 cm step up / down with touchdown detection on (issue 13; identical in three runs).
@@ -65,10 +67,8 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   # Posture and sway (issue 13): trot 0.15 m/s, sway with posture control off then on in one test (at most half).
   add_rostest(test/sim_sway_015.test)
-  # The rough slope with posture control on (test/posture_on.yaml), long stance and Table 1's trot.
-  foreach(trial rough_slope_long_stance_posture rough_slope_trot_posture)
-    add_rostest(test/sim_${trial}.test)
-  endforeach()
+  # The rough slope with posture control on (test/posture_on.yaml), Table 1's trot (long stance: by hand, above).
+  add_rostest(test/sim_rough_slope_trot_posture.test)
   # Simulator trials with the attitude filter in the loop (sim + ik + gait + attitude_node, lockstep).
   foreach(trial attitude_accuracy fig7_correction_off fig7_correction_on)
     add_rostest(test/sim_${trial}.test)
