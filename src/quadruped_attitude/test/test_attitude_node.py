@@ -174,7 +174,11 @@ class AttitudeNodeTest(unittest.TestCase):
         with self.lock:
             stale = [s for s in self.diag if s.message == 'IMU data stale'][-1]
         self.assertEqual(stale.level, DiagnosticStatus.ERROR)
-        self.assertTrue(self.feed_until_diag(level, None, None), 'diagnostics did not recover from stale data')
+        # 20 s: one full CI run saw no recovered status within 10 s (not reproduced in 7 runs since).
+        recovered = self.feed_until_diag(level, None, None, timeout=20.0)
+        with self.lock:
+            last = [(s.level, s.message) for s in self.diag[-3:]]
+        self.assertTrue(recovered, 'diagnostics did not recover from stale data; last statuses %s' % last)
 
     def feed_until_diag(self, accel, key, value, timeout=10.0):
         """Feed `accel` until an attitude status has values[key] == value (key None: any non-stale status)."""
