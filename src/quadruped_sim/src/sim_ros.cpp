@@ -138,6 +138,7 @@ SimRos::SimRos(ros::NodeHandle nh, ros::NodeHandle pnh, ros::CallbackQueue* queu
   truth_pub_ = nh_.advertise<nav_msgs::Odometry>("sim/ground_truth", 10000);
   fallen_pub_ = nh_.advertise<std_msgs::Bool>("sim/fallen", 1, true);
   reset_srv_ = nh_.advertiseService("sim/reset", &SimRos::onReset, this);
+  pause_srv_ = nh_.advertiseService("sim/pause", &SimRos::onPause, this);
   torque_srv_ = nh_.advertiseService("sim/torque_enable", &SimRos::onTorque, this);
   wrench_srv_ = nh_.advertiseService("sim/apply_wrench", &SimRos::onWrench, this);
 
@@ -192,6 +193,9 @@ void SimRos::run(const std::function<bool()>& keep_running)
     }
     if (reset_requested_)
       continue;
+    hold(keep_running);
+    if (reset_requested_)
+      continue;
     pace();
     if (hw_)
       hw_->apply(*sim_);
@@ -208,6 +212,20 @@ void SimRos::run(const std::function<bool()>& keep_running)
       next_diag_ = sim_->time() + 1.0;
     }
   }
+}
+
+// sim/pause: held between the answer of a state and the next step, so every state published is answered
+// and a paused run is the run without the pause. Services (resume, reset) and commands are served meanwhile; a
+// reset publishes its t = 0 state, takes its answer and holds again.
+void SimRos::hold(const std::function<bool()>& keep_running)
+{
+  if (!paused_)
+    return;
+  while (paused_ && !reset_requested_ && keep_running())
+    queue_->callAvailable(ros::WallDuration(0.01));
+  // Pacing restarts from here: it does not race to catch up the time held.
+  wall_start_ = ros::WallTime::now();
+  sim_start_ = sim_->time();
 }
 
 // Simulation time, or in emulated-hardware mode the wall clock (use_sim_time false: the drivers stamp with it).
@@ -556,6 +574,23 @@ bool SimRos::onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&)
   return true;
 }
 
+bool SimRos::onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res)
+{
+  if (hw_)
+  {
+    // The drivers run on the wall clock against the emulated servos: frozen physics would be a fault to them.
+    res.success = false;
+    res.message = "emulated hardware runs in real time: no pause";
+    return true;
+  }
+  paused_ = req.data;
+  res.success = true;
+  res.message = paused_ ? "holding after the answer of the state in progress" : "running";
+  ROS_INFO("sim: %s", res.message.c_str());
+  updater_.force_update();
+  return true;
+}
+
 bool SimRos::onTorque(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res)
 {
   sim_->setTorqueEnabled(req.data);
@@ -604,7 +639,7 @@ void SimRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   else if (missed_ > diag_missed_ || c.non_finite + c.clamped + bad_commands_ > diag_bad_)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "missed deadlines or bad commands since last report");
   else
-    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, paused_ ? "paused" : "running");
   diag_missed_ = missed_;
   diag_bad_ = c.non_finite + c.clamped + bad_commands_;
   stat.add("sim time [s]", sim_->time());
@@ -616,6 +651,7 @@ void SimRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
     stat.add("load-cell frames dropped", hw_->loadcellDropped());
   }
   stat.add("physics", physics_summary_);
+  stat.add("paused", paused_);
   stat.add("controller connected", cmd_sub_.getNumPublishers() > 0);
   stat.add("missed deadlines", missed_);
   stat.add("commands", c.commands);

@@ -47,8 +47,10 @@ private:
   void publishImu(const ros::Time& stamp);
   void publishFallen();
   void pace();
+  void hold(const std::function<bool()>& keep_running);
   void onCommand(const sensor_msgs::JointState::ConstPtr& msg);
   bool onReset(std_srvs::Empty::Request&, std_srvs::Empty::Response&);
+  bool onPause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool onTorque(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool onWrench(quadruped_msgs::ApplyWrench::Request& req, quadruped_msgs::ApplyWrench::Response& res);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -68,7 +70,7 @@ private:
   std::string physics_summary_;  // solver and step, for the diagnostics
   ros::Publisher clock_pub_, joint_pub_, imu_pub_, mag_pub_, force_pub_, button_pub_, truth_pub_, fallen_pub_;
   ros::Subscriber cmd_sub_;
-  ros::ServiceServer reset_srv_, torque_srv_, wrench_srv_;
+  ros::ServiceServer reset_srv_, pause_srv_, torque_srv_, wrench_srv_;
   std::vector<std::string> joint_names_;  // the simulator's joint order (/joint_states)
   std::vector<double> imu_covariance_;    // gyro, accel, mag variances of one sample
   quadruped_common::JointIndex cmd_index_;
@@ -77,6 +79,7 @@ private:
   ros::Time last_published_;  // stamp of the last state published (lockstep: later commands are stale)
   bool answered_ = false;
   bool reset_requested_ = false;
+  bool paused_ = false;  // sim/pause: held between the answer of a state and the next step
   bool fallen_published_ = false;
   std::uint64_t stale_commands_ = 0;
   std::uint64_t missed_ = 0, bad_commands_ = 0, diag_missed_ = 0, diag_bad_ = 0;

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """sim_node in lockstep: waits for the controller (each timed-out step counted as a missed deadline), same
-commands give identical /joint_states after every /sim/reset, bad commands are counted and dropped or
+commands give identical /joint_states after every /sim/reset (also with a sim/pause in the run), bad commands are counted and dropped or
 partly applied as the README says, torque_enable and apply_wrench act on the robot. Everything is judged
 in sim time and from the node's own counters, never on wall-clock time."""
 import math
@@ -132,6 +132,37 @@ class SimNodeTest(unittest.TestCase):
         # And the commands were applied: the first joint follows the sine.
         first = [p[0] for _, p in a]
         self.assertGreater(max(first) - min(first), 0.05)
+
+    def test_1b_pause_holds_and_changes_nothing(self):
+        """sim/pause holds the simulation after the answer of a state (nothing more published; a reset while held
+        publishes only its t = 0 state), and a run held twice is the run without a hold, state for state."""
+        cls = SimNodeTest
+        pause = rospy.ServiceProxy("/sim/pause", SetBool)
+        reference = self.record_after_reset(300)
+        self.assertTrue(pause(True).success)
+        # Reported at once (the regular reports follow sim time, which stands now).
+        self.assertTrue(wait(lambda: (cls.diag or {}).get("paused") == "True", 20.0), "diagnostics: %s" % cls.diag)
+        time.sleep(0.3)  # the state of the step in progress may still be on its way
+        with cls.lock:
+            cls.recording = []
+        rospy.ServiceProxy("/sim/reset", Empty)()
+        self.assertTrue(wait(lambda: len(cls.recording) >= 1, 20.0), "no t = 0 state after a reset while held")
+        time.sleep(0.5)
+        with cls.lock:
+            self.assertEqual([s for s, _ in cls.recording], [0], "held after a reset: only its t = 0 state")
+        self.assertTrue(pause(False).success)
+        self.assertTrue(wait(lambda: len(cls.recording) >= 100, 120.0), "no states after resuming")
+        self.assertTrue(pause(True).success)
+        time.sleep(0.3)
+        held = len(cls.recording)
+        time.sleep(0.5)
+        self.assertEqual(len(cls.recording), held, "states published while held")
+        self.assertTrue(pause(False).success)
+        self.assertTrue(wait(lambda: len(cls.recording) >= 300, 120.0), "no states after resuming")
+        with cls.lock:
+            run, cls.recording = list(cls.recording[:300]), None
+        self.assertEqual(run, reference, "a run held at t = 0 and after state %d differs from the run without a "
+                         "hold" % held)
 
     def test_2_waits_for_a_silent_controller(self):
         self.assertTrue(wait(lambda: self.last_clock is not None, 10.0))

@@ -1,33 +1,35 @@
 <launch>
   <!-- One simulated trial for run_trial / sweep: sim.launch (lockstep, as fast as possible), the parameter
-       overrides of the trial, record.launch, and the trial driver (required: the launch ends with it). -->
-  <arg name="prefix" doc="bag path prefix (its directory must exist)"/>
-  <arg name="record" default="true" doc="record the trial with record.launch"/>
+       overrides of the trial, and the trial driver (required: the launch ends with it). With record:=true the
+       driver starts record.launch itself while the simulator is held, before the reset that begins the trial,
+       so the bag holds the trial from its t = 0 state (scripts/trial_driver). -->
+  <arg name="prefix" default="" doc="bag path prefix (its directory must exist; relative: to ROS_HOME)"/>
+  <arg name="record" default="true" doc="record the trial with record.launch (needs prefix)"/>
   <arg name="overrides" default="" doc="YAML of parameters by absolute name, loaded over the bringup YAML"/>
-  <arg name="profile" default="[[4.0, 0.15, 0.0, 0.0]]" doc="command profile [[duration s, vx, vy, wz], ...]"/>
+  <arg name="profile" default="[[4.0, 0.15, 0.0, 0.0]]" doc="command profile [[duration s, vx m/s, vy m/s, wz rad/s], ...]"/>
   <arg name="settle" default="1.0" doc="[s] from the profile start to the measured window"/>
-  <arg name="stand_time" default="1.0" doc="[s] standing before the profile"/>
+  <arg name="stand_time" default="1.0" doc="[s] standing after the stand-up before the profile"/>
   <arg name="result_file" default="" doc="JSON of the live measurement"/>
-  <arg name="cmd_topic" default="cmd_vel" doc="topic of the profile's command"/>
+  <arg name="drive" default="schedule" doc="schedule: the profile on gait/schedule_commands; none: no command (e.g. the force follower drives)"/>
   <arg name="gait" default="trot" doc="gait preset of gait.yaml"/>
   <arg name="real_time_factor" default="0.0"/>
+  <arg name="nodelet" default="false" doc="sim, gait, ik and attitude filter in one nodelet manager"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="lockstep" value="true"/>
     <arg name="gait" value="$(arg gait)"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
   </include>
   <!-- After the include: these override the bringup YAML (roslaunch applies parameters in order). -->
   <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
-  <include if="$(arg record)" file="$(find quadruped_bringup)/launch/record.launch">
-    <arg name="prefix" value="$(arg prefix)"/>
-    <arg name="launch_args" value="trial.launch profile:=$(arg profile) overrides:=$(arg overrides) gait:=$(arg gait)"/>
-  </include>
   <node name="trial_driver" pkg="quadruped_trials" type="trial_driver" required="true" output="screen">
     <rosparam param="profile" subst_value="true">$(arg profile)</rosparam>
     <param name="settle" value="$(arg settle)"/>
     <param name="stand_time" value="$(arg stand_time)"/>
     <param name="result_file" value="$(arg result_file)"/>
-    <param name="cmd_topic" value="$(arg cmd_topic)"/>
+    <param name="drive" value="$(arg drive)"/>
+    <param name="record_prefix" value="$(arg prefix)" if="$(arg record)"/>
+    <param name="record_launch_args" value="trial.launch profile=$(arg profile) overrides=$(arg overrides) gait=$(arg gait) drive=$(arg drive) nodelet=$(arg nodelet)"/>
   </node>
 </launch>

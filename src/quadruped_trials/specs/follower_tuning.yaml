@@ -10,8 +10,8 @@ workers: 2
 base:
   settle: 3.0
   stand_time: 1.0
-  profile: [[12.0, 0.0, 0.0, 0.0]]       # no teleop command: the follower drives
-  cmd_topic: trial/idle_cmd_vel          # the driver's zero command goes nowhere
+  profile: [[12.0, 0.0, 0.0, 0.0]]       # the trial's length [s]
+  drive: none                            # no command from the driver: the follower drives
   sim_node/human/mode: walker
   sim_node/human/profile: constant
   sim_node/human/speed: 0.15             # [m/s]

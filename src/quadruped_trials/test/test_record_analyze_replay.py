@@ -1,15 +1,19 @@
 #!/usr/bin/env python3
-"""A simulated trial recorded by record.launch (quadruped_trials' trial runner: its own master), then
+"""A simulated trial recorded by record.launch (quadruped_trials' trial runner: its own master; the trial
+driver starts the recorder with the simulator held, before the reset that begins the trial), run twice at once:
+0. the same trial twice: identical live measurements, and every message of the two bags' timelines identical
+   (/sim/ground_truth, /joint_states, /imu/data, /gait/state; header seq aside), none lost;
 1. analysed offline: the bag's mean speed agrees with the live /sim/ground_truth measurement within 2 %;
    the parameters, git revision and launch arguments are beside the bag and in it; no /clock in the bag;
 2. its /imu/data_raw replayed twice through attitude_node: identical both times, and within 0.1 deg RMS
-   of the bag's live /imu/data."""
+   of the bag's live /imu/data (the bag holds the filter's input from its first sample)."""
+import io
 import json
-import math
 import os
 import shutil
 import subprocess
 import tempfile
+import threading
 import unittest
 
 import numpy as np
@@ -20,31 +24,64 @@ import yaml
 from quadruped_trials import trial
 
 PROFILE = [[3.0, 0.15, 0.0, 0.0], [2.0, 0.10, 0.0, 0.3]]  # [s, m/s, m/s, rad/s]
+COMPARED = ("/sim/ground_truth", "/joint_states", "/imu/data", "/gait/state")
+
+
+def bag_messages(path, topic):
+    """{stamp [ns]: serialized message with header.seq 0} (seq counts messages since the node started)."""
+    out = {}
+    with rosbag.Bag(path) as b:
+        for _, m, _ in b.read_messages(topics=[topic]):
+            m.header.seq = 0
+            buf = io.BytesIO()
+            m.serialize(buf)
+            out[m.header.stamp.to_nsec()] = buf.getvalue()
+    return out
 
 
 class RecordAnalyzeReplay(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="record_analyze_")
-        # real_time_factor 1: the simulator never outruns the recorder by more than real time (rosbag record's
-        # per-topic queues hold 100 messages), so the bag holds every message even on a loaded machine.
-        cls.row = trial.run({"profile": PROFILE, "settle": 1.0, "real_time_factor": 1.0}, cls.dir, time_limit=400.0,
-                            plots=True)
+        cls.twin_dir = os.path.join(cls.dir, "twin")
+        # real_time_factor 1 (trial.RECORDED_RTF, the default of a recorded trial): the simulator never outruns
+        # the recorder by more than real time (rosbag record's per-topic queues hold 100 messages). The twin runs
+        # at the same time, in its own master: the same trial on a machine loaded by another.
+        params = {"profile": PROFILE, "settle": 1.0}
+        twin = {}
+        t = threading.Thread(target=lambda: twin.update(trial.run(dict(params), cls.twin_dir, time_limit=400.0)))
+        t.start()
+        cls.row = trial.run(dict(params), cls.dir, time_limit=400.0, plots=True)
+        t.join()
+        cls.twin = twin
         print("trial row: %s" % json.dumps({k: cls.row.get(k) for k in ("status", "error", "wall_time", "live")},
                                            default=str))
-
-    @classmethod
-    def tearDownClass(cls):
-        if os.environ.get("KEEP_TRIAL_DIR"):
-            print("kept %s" % cls.dir)
-        else:
-            shutil.rmtree(cls.dir, ignore_errors=True)
+        print("twin row: %s" % json.dumps({k: twin.get(k) for k in ("status", "error", "wall_time")}, default=str))
 
     def setUp(self):
         if self.row["status"] != "ok":
             with open(self.row["log"]) as f:
                 tail = f.read()[-3000:]
             self.fail("trial %s: %s\n%s" % (self.row["status"], self.row.get("error"), tail))
+
+    def test_0_same_trial_twice(self):
+        self.assertEqual(self.twin.get("status"), "ok", "twin: %s" % self.twin.get("error"))
+        self.assertEqual(self.row["live"]["live"], self.twin["live"]["live"], "live measurements differ")
+        t1_ns = int(round(self.row["live"]["t1"] * 1e9))
+        for topic in COMPARED:
+            a = bag_messages(self.row["bag"], topic)
+            b = bag_messages(self.twin["bag"], topic)
+            # The simulator runs on a little after the window (until the driver holds it for the recorder).
+            stamps = sorted(k for k in a if k <= t1_ns)
+            print("RESULT same trial twice: %s: %d messages up to t1, %d / %d in the bags" % (
+                topic, len(stamps), len(a), len(b)))
+            self.assertLessEqual(stamps[0], 3300000, "%s: the bag does not begin at the trial's t = 0" % topic)
+            self.assertEqual(stamps, sorted(k for k in b if k <= t1_ns), "%s: the bags hold other stamps" % topic)
+            period = np.diff(stamps)
+            self.assertEqual(int(period.max()), int(period.min()), "%s: messages lost in a bag" % topic)
+            differ = [k for k in stamps if a[k] != b[k]]
+            self.assertEqual(differ, [], "%s: %d messages differ, first at %s ns" % (
+                topic, len(differ), differ[:1]))
 
     def test_mean_speed_agrees_with_live(self):
         live = self.row["live"]["live"]["forward"]
@@ -78,7 +115,7 @@ class RecordAnalyzeReplay(unittest.TestCase):
             comp = b.get_compression_info().compression
         self.assertNotIn("/clock", topics)
         for t in ("/trial/info", "/trial/event", "/tf", "/joint_states", "/sim/ground_truth", "/imu/data_raw",
-                  "/imu/data", "/gait/state", "/gait/foot_targets", "/diagnostics", "/cmd_vel"):
+                  "/imu/data", "/gait/state", "/gait/foot_targets", "/diagnostics"):
             self.assertIn(t, topics)
         self.assertEqual(comp, "lz4")
 
@@ -99,13 +136,9 @@ class RecordAnalyzeReplay(unittest.TestCase):
         np.testing.assert_array_equal(r1["stamp_ns"], r2["stamp_ns"])
         np.testing.assert_array_equal(r1["q"], r2["q"])  # bit for bit
         self.assertGreater(s1["pairs"], 0.9 * s1["live_outputs"], msg)
-        if s1["start"].startswith("live filter start"):
-            # The replay saw the live filter's input sequence: it is the live output.
-            self.assertLess(s1["rms_deg"], 0.1, msg)
-        else:
-            # The bag began after the live filter (the recorder connected to the simulator a few samples late):
-            # the two yaw frames differ by a constant (no magnetometer), the rest must agree.
-            self.assertLess(s1["rms_deg_yaw_aligned"], 0.1, msg)
+        # The bag holds the trial from its t = 0 state: the replay saw the live filter's input sequence.
+        self.assertTrue(s1["start"].startswith("live filter start"), msg)
+        self.assertLess(s1["rms_deg"], 0.1, msg)
 
 
 if __name__ == "__main__":

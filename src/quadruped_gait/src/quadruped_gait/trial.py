@@ -6,8 +6,8 @@ gait/schedule_commands service (the schedule of cmd_vel_stamped, with a reply): 
 command from the first cycle whose stamp is >= the command's stamp, and its timeout counts from that
 stamp in sim time. A whole profile is sent ahead of time, one command every `period` (shorter than the
 gait's cmd_timeout), ending with a zero command. The reply says whether every command came before its
-cycle; if one did not (this process was slow, e.g. on a loaded machine: the lockstep sim does not wait
-for it), the trial starts over (start_trial), so every trial that runs is the same trial.
+cycle. start_trial sends the profile while the simulator is held at t = 0 (sim/pause), so none can come
+late however slow this process is (a loaded machine): every trial that runs is the same trial.
 
 Typical trial:
     driver = TrialDriver()
@@ -25,7 +25,7 @@ from quadruped_msgs.msg import GaitState
 from quadruped_msgs.srv import ScheduleCommands
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
-from std_srvs.srv import Empty
+from std_srvs.srv import Empty, SetBool
 
 
 # Diagnostics that say a cycle ran without one of its inputs (then the run is not reproducible).
@@ -56,6 +56,7 @@ class TrialDriver:
         # Persistent: after a /sim/reset the sim runs on at once; a new connection per call costs time then.
         self.schedule = rospy.ServiceProxy("gait/schedule_commands", ScheduleCommands, persistent=True)
         self.reset = rospy.ServiceProxy("sim/reset", Empty, persistent=True)
+        self.pause = rospy.ServiceProxy("sim/pause", SetBool, persistent=True)
         rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=10, tcp_nodelay=True)
         rospy.Subscriber("gait/state", GaitState, self._on_state, queue_size=10)
         self.fallbacks = {}  # "<status name>: <key>" -> count, from /diagnostics
@@ -142,29 +143,40 @@ class TrialDriver:
         except rospy.ROSException as e:
             raise TrialError("gait/schedule_commands (gait_node) not offered: %s" % e)
 
-    def restart(self, settle=0.1):
-        """/sim/reset, then waits until the new timeline has run `settle` s of sim time: by then the gait has
-        seen the stamp jump back and restarted (dropping the old timeline's scheduled commands), so commands
-        sent from now on belong to the new timeline."""
-        self.reset.wait_for_service(timeout=self.wall_timeout)
-        before = self.clock_ns
-        self.reset = self._call(self.reset, "sim/reset", Empty)[0]
-        self._wait(lambda: self.clock_ns is not None and self.clock_ns < before, "/clock to jump back after /sim/reset")
-        self._wait(lambda: self.clock_ns >= int(settle * 1e9), "/clock to reach %.2f s after the reset" % settle)
+    def hold(self, pause):
+        """sim/pause: hold the simulator after the answer of the state in progress (True), or run on (False)."""
+        self.pause.wait_for_service(timeout=self.wall_timeout)
+        self.pause, reply = self._call(self.pause, "sim/pause", SetBool, data=pause)
+        if not reply.success:
+            raise TrialError("sim/pause %s refused: %s" % (pause, reply.message))
 
-    def start_trial(self, steps, start, attempts=3):
-        """restart() and send_profile(steps, start); if this process was too slow to send the profile before the
-        sim got near its start (a loaded machine), restart and try again: every attempt is the same trial.
-        Returns the profile's end [s]."""
+    def restart(self, settle=0.1, while_held=None, run_on=True):
+        """The new timeline, held at t = 0: sim/pause, while_held() (e.g. start a recorder: it then gets the whole
+        new timeline), /sim/reset (sim, attitude filter and gait start over at t = 0; the held sim publishes its
+        t = 0 state and holds after the gait's answer), and waits until the gait has answered t = 0: it has
+        restarted (dropping the old timeline's scheduled commands), so commands sent from now on belong to the new
+        timeline. run_on: run on and wait until sim time `settle` [s]. Holding changes nothing in the run
+        (quadruped_sim README, sim/pause)."""
+        self.reset.wait_for_service(timeout=self.wall_timeout)
+        self.hold(True)
+        if while_held is not None:
+            while_held()
+        self.reset = self._call(self.reset, "sim/reset", Empty)[0]
+        self._wait(lambda: self.clock_ns == 0 and self.state is not None and self.state.header.stamp.to_nsec() == 0,
+                   "/clock and /gait/state at t = 0 after /sim/reset")
+        if run_on:
+            self.hold(False)
+            self._wait(lambda: self.clock_ns >= int(settle * 1e9), "/clock to reach %.2f s after the reset" % settle)
+
+    def start_trial(self, steps, start, while_held=None):
+        """restart() held at t = 0, send_profile(steps, start) while held (so no command can come after its cycle,
+        whatever the load), run on. while_held: see restart(). Returns the profile's end [s]."""
         self._wait_for_schedule()
-        for attempt in range(attempts):
-            self.restart()
-            try:
-                return self.send_profile(steps, start)
-            except TooLate as e:
-                if attempt + 1 < attempts:
-                    rospy.logwarn("trial: %s; restarting (attempt %d of %d)", e, attempt + 2, attempts)
-        raise TrialError("could not send the profile in time in %d attempts" % attempts)
+        self.restart(while_held=while_held, run_on=False)
+        try:
+            return self.send_profile(steps, start)
+        finally:
+            self.hold(False)
 
     def wait_until(self, t):
         """Blocks until /clock >= t [s] (sim time)."""

@@ -145,6 +145,13 @@ def read_trial(path):
             order = np.argsort(c["t"], kind="stable")  # a profile may be sent ahead, in any order
             data[plain] = {k: v[order] for k, v in c.items()}
             data.setdefault("notes", []).append("%s taken from %s" % (TOPICS[plain], TOPICS[stamped]))
+    # Commands scheduled through gait/schedule_commands (quadruped_gait.trial) travel on no topic: then the
+    # command is the one each cycle ran with, /gait/state's cmd_vel (after the gait's limits).
+    if "cmd" not in data and "gait_state" in data:
+        g = data["gait_state"]
+        data["cmd"] = {"t": g["t"], "vx": g["cmd_vx"], "vy": g["cmd_vy"], "wz": g["cmd_wz"]}
+        data.setdefault("notes", []).append("%s taken from %s cmd_vel (after the gait's limits)" % (
+            TOPICS["cmd"], TOPICS["gait_state"]))
     return data
 
 

@@ -69,7 +69,7 @@ def _sample(dist, rng):
 
 def expand(spec):
     """The list of trials of a spec: each a dict of parameters (ROS parameters by absolute name, and the
-    trial's variables: profile, settle, stand_time, gait, cmd_topic, and the spec's own ${variables})."""
+    trial's variables: profile, settle, stand_time, gait, drive, nodelet, and the spec's own ${variables})."""
     base = dict(spec.get("base") or {})
     combos = []
     if "grid" in spec:

@@ -12,10 +12,14 @@ import yaml
 
 from . import metadata
 
-RECORDER_DRAIN = 3.0  # [s, wall] between the end of the trial and stopping the recorder
+
+# Real-time factor of a recorded trial unless its `real_time_factor` says otherwise. rosbag record queues 100
+# messages per topic: uncapped (6.4x alone here) it lost 45 % of /sim/ground_truth, and the bag's metrics then
+# depend on which were lost. At 1x the simulator never outruns the recorder by more than 0.33 s of messages.
+RECORDED_RTF = 1.0
 
 # Keys of a trial's parameters that are not ROS parameters.
-SPECIAL = ("profile", "settle", "stand_time", "gait", "cmd_topic", "real_time_factor")
+SPECIAL = ("profile", "settle", "stand_time", "gait", "drive", "real_time_factor", "nodelet")
 
 
 def free_port():
@@ -65,23 +69,6 @@ def _kill_group(proc, grace=10.0):
             return
 
 
-def _wait_subscribed(master_uri, topic, node, timeout, proc):
-    """Wait until `node` subscribes `topic` on the master (False on timeout or if proc died)."""
-    import xmlrpc.client
-    end = time.monotonic() + timeout
-    master = xmlrpc.client.ServerProxy(master_uri)
-    while time.monotonic() < end and proc.poll() is None:
-        try:
-            _, _, state = master.getSystemState("/run_trial")
-            for name, nodes in state[1]:
-                if name == topic and node in nodes:
-                    return True
-        except OSError:
-            pass
-        time.sleep(0.1)
-    return False
-
-
 def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=False, retries=1):
     """Run one trial. params: {'profile': [[dur, vx, vy, wz], ...], 'settle': s, 'gait': preset,
     '<node>/<param path>': value, ...}. Returns the row: status (ok | failed | timeout), wall time, log,
@@ -107,48 +94,26 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
         env["ROS_LOG_DIR"] = os.path.join(env["ROS_HOME"], "log")
         os.makedirs(env["ROS_LOG_DIR"], exist_ok=True)
         cmd = ["roslaunch", "-p", str(port), "quadruped_trials", "trial.launch", "prefix:=" + prefix,
-               "record:=false", "overrides:=" + overrides,
+               "record:=%s" % ("true" if record else "false"), "overrides:=" + overrides,
                "profile:=" + json.dumps(params.get("profile", [[4.0, 0.15, 0.0, 0.0]])),
                "settle:=%s" % params.get("settle", 1.0), "stand_time:=%s" % params.get("stand_time", 1.0),
-               "gait:=%s" % params.get("gait", "trot"), "cmd_topic:=%s" % params.get("cmd_topic", "cmd_vel"),
-               "real_time_factor:=%s" % params.get("real_time_factor", 0.0), "result_file:=" + result_file]
+               "gait:=%s" % params.get("gait", "trot"), "drive:=%s" % params.get("drive", "schedule"),
+               "nodelet:=%s" % ("true" if params.get("nodelet", False) else "false"),
+               "real_time_factor:=%s" % params.get("real_time_factor", RECORDED_RTF if record else 0.0),
+               "result_file:=" + result_file]
         row["command"] = " ".join(cmd)
         start = time.monotonic()
-        recorder = None
         with open(log_path, "w") as log:
-            if record:
-                # The recorder first (it starts the master): subscribed before the simulator publishes, the bag
-                # holds the trial from its first message, the attitude filter's first input included.
-                rec_cmd = ["roslaunch", "-p", str(port), "quadruped_bringup", "record.launch", "prefix:=" + prefix,
-                           # roslaunch ignores an argument holding ':=' twice: NAME=VALUE here (the exact
-                           # command lines are in PREFIX.info.yaml's roslaunch list too).
-                           "launch_args:=" + " ".join(cmd[3:]).replace(":=", "=")]
-                recorder = subprocess.Popen(rec_cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
-                                            start_new_session=True)
-                ready = _wait_subscribed(env["ROS_MASTER_URI"], "/imu/data_raw", "/record", time_limit, recorder)
-                if not ready:
-                    log.write("run_trial: the recorder did not subscribe\n")
-                    log.flush()
-            proc = None
-            if recorder is None or ready:
-                proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
-                                        start_new_session=True)
+            # The trial driver starts the recorder itself, with the simulator held, before the reset that begins
+            # the trial (scripts/trial_driver): the bag holds the trial from its t = 0 state.
+            proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
+                                    start_new_session=True)
             try:
-                if proc is None:
-                    rc = None
-                    status = "timeout" if time.monotonic() - start >= time_limit else "failed"
-                else:
-                    rc = proc.wait(timeout=max(1.0, time_limit - (time.monotonic() - start)))
-                    status = "ok" if rc == 0 else "failed"
+                rc = proc.wait(timeout=time_limit)
+                status = "ok" if rc == 0 else "failed"
             except subprocess.TimeoutExpired:
                 rc, status = None, "timeout"
-            if proc is not None:
-                _kill_group(proc)
-            if recorder is not None:
-                # A starved recorder may still be behind the simulator: give it time to take in what is on its
-                # sockets, then SIGINT (rosbag record closes the bag; then the master goes).
-                time.sleep(RECORDER_DRAIN)
-                _kill_group(recorder)
+            _kill_group(proc)
         row.update({"status": status, "returncode": rc, "wall_time": time.monotonic() - start, "port": port,
                     "attempt": attempt})
         with open(log_path) as f:
