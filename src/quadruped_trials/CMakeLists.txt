@@ -22,8 +22,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sweep_spec.test)
   # The soak's logic and a 40 s soak of random commands against the simulator (launch/soak.launch runs 30 min).
   add_rostest(test/soak_short.test)
-  # test/sweep_local.test (4 trials on a LocalCluster of 2 workers against the same trials alone) is not in the
-  # suite: its trial driver still sends /cmd_vel outside the lockstep, so a sweep trial is not the same trial
-  # as one run alone (it failed by 0.0099 m/s against a 0.006 m/s tolerance) and it takes 6-9 min here. Run
-  # it by hand: rostest quadruped_trials sweep_local.test (quadruped_trials README).
+  # 4 trials on a LocalCluster of 2 workers, each equal to the same trial alone to the last bit; a failing and a
+  # hung trial are rows.
+  add_rostest(test/sweep_local.test)
 endif()

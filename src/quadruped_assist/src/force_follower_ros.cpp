@@ -58,6 +58,7 @@ std::vector<std::string> knownFollowerParams()
                                     "timeout_periods",
                                     "min_timeout",
                                     "gait_period",
+                                    "follow_gait_period",
                                     "clock_jump_back",
                                     "command_delay",
                                     "timer_rate",
@@ -146,7 +147,8 @@ ForceFollowerRos::ForceFollowerRos(ros::NodeHandle nh, ros::NodeHandle pnh, cons
   force_sub_ = nh_.subscribe("loadcell/force", 10, &ForceFollowerRos::onForce, this, hints);
   button_sub_ = nh_.subscribe("loadcell/button", 10, &ForceFollowerRos::onButton, this, hints);
   saturated_sub_ = nh_.subscribe("loadcell/saturated", 10, &ForceFollowerRos::onSaturated, this, hints);
-  gait_sub_ = nh_.subscribe("gait/state", 1, &ForceFollowerRos::onGaitState, this);
+  if (param(pnh_, "follow_gait_period", true))
+    gait_sub_ = nh_.subscribe("gait/state", 1, &ForceFollowerRos::onGaitState, this);
   turn_sub_ = nh_.subscribe("assist/turn", 10, &ForceFollowerRos::onTurn, this, hints);
   estop_sub_ = nh_.subscribe("estop", 1, &ForceFollowerRos::onEstop, this);
   timer_ = nh_.createTimer(ros::Duration(1.0 / timer_rate), &ForceFollowerRos::onTimer, this);

@@ -15,6 +15,7 @@ force_follower:
   timeout_periods: 3.0      # ... reaching zero at max(min_timeout, timeout_periods * sample_period),
   min_timeout: 0.25         # [s] ... then zero, latched until the force is inside the dead-band
   gait_period: 0.5          # [s] T used by the sway filter until /gait/state reports its period [Table 1]
+  follow_gait_period: true  # the sway filter retunes to /gait/state's period (false: gait_period always)
   clock_jump_back: 1.0      # [s] a sample stamped this much before the previous one = clock reset (sim):
                             #     the follower starts over as freshly started (counted: "clock resets")
   command_delay: 0.0        # [s] assist/cmd_vel_stamped carries stamp = force stamp + command_delay, the

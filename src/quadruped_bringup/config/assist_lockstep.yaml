@@ -6,6 +6,10 @@ force_follower:
                             #     force sample. Must exceed the load cell's sample interval (80 Hz: up to 13.2 ms
                             #     on the 3.3 ms step grid) + one period, so that the stream always covers the next
                             #     cycle and gait_node's hold (below) is always answered
+  follow_gait_period: false # /gait/state reaches the follower outside the lockstep, not in step with the force
+                            #     samples: which sample saw which period (speed tracking moves it while walking;
+                            #     the follower keeps it across a /sim/reset) would depend on delivery order.
+                            #     gait.yaml's period is gait_period's, 0.5 s
 command_mux:
   stamped: true             # follower input on assist/cmd_vel_stamped, output on cmd_vel_stamped only
 gait_node:

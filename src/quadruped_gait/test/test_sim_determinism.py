@@ -14,7 +14,6 @@ import io
 import os
 import pickle
 import signal
-import socket
 import struct
 import subprocess
 import sys
@@ -27,7 +26,7 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from quadruped_msgs.msg import GaitState
-from quadruped_gait.trial import TrialDriver
+from quadruped_gait.trial import TrialDriver, own_master
 
 # Stand up, forward with a turn, sideways, a stop, backwards: every input path of the gait.
 PROFILE = [(1.5, 0.15, 0.0, 0.3), (1.0, 0.0, 0.05, 0.0), (0.5, 0.0, 0.0, 0.0), (1.0, -0.1, 0.0, -0.3)]
@@ -35,14 +34,6 @@ START = 2.5  # [s] sim time of the first command (the gait stands up in 1.5 s)
 CYCLE_NS = 3300000  # control period of sim.yaml [ns]
 # The loop's topics, compared when the ground truth differs (all carry a header stamp after a 4-byte seq).
 LOOP_TOPICS = ("joint_states", "joint_commands", "imu/data_raw", "imu/data", "gait/foot_targets", "gait/state")
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def kill_group(proc, sig):
@@ -66,36 +57,12 @@ class Load:
         # `timeout`: the robot beside and its master end by themselves if this test is killed (a rostest time
         # limit) before stop(); orphaned, they loaded every later test and served their topics.
         self.limit = ["timeout", "%d" % int(seconds)]
-        self.master, env["ROS_MASTER_URI"] = self.own_master(env, self.limit)
+        self.master, env["ROS_MASTER_URI"] = own_master(env, self.limit)
         # Its own process group: stop() ends the roslaunch and everything it started.
         self.beside = subprocess.Popen(
             self.limit + ["roslaunch", "--no-summary", "quadruped_bringup", "sim.launch", "demo:=true",
                           "real_time_factor:=0.0"],
             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-
-    @staticmethod
-    def own_master(env, limit):
-        """A master of its own on a free port. `roslaunch -p PORT` joins whatever master already answers there:
-        once another test's master took the port between free_port() and roslaunch, and the robot beside then
-        published its /sim/ground_truth on that test's master."""
-        for _ in range(10):
-            port = free_port()
-            uri = "http://127.0.0.1:%d" % port
-            master = subprocess.Popen(limit + ["rosmaster", "--core", "-p", str(port)], env=env,
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-            end = time.monotonic() + 20.0
-            while time.monotonic() < end and master.poll() is None:
-                try:
-                    pid = rosgraph.Master("/test_sim_determinism_load", master_uri=uri).getPid()
-                    with open("/proc/%d/stat" % pid) as f:
-                        parent = int(f.read().rsplit(")", 1)[1].split()[1])
-                    if parent == master.pid:  # the rosmaster that `timeout` started
-                        return master, uri
-                except Exception:  # not up yet, or another process answers on the port
-                    pass
-                time.sleep(0.1)
-            kill_group(master, signal.SIGKILL)
-        raise RuntimeError("no free port for the second robot's master")
 
     def stop(self):
         for p in self.procs:

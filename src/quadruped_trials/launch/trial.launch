@@ -14,12 +14,14 @@
   <arg name="gait" default="trot" doc="gait preset of gait.yaml"/>
   <arg name="real_time_factor" default="0.0"/>
   <arg name="nodelet" default="false" doc="sim, gait, ik and attitude filter in one nodelet manager"/>
+  <arg name="assist" default="false" doc="force_follower + command_mux on the simulated load cell (use drive:=none)"/>
 
   <include file="$(find quadruped_bringup)/launch/sim.launch">
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="lockstep" value="true"/>
     <arg name="gait" value="$(arg gait)"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
+    <arg name="assist" value="$(arg assist)"/>
   </include>
   <!-- After the include: these override the bringup YAML (roslaunch applies parameters in order). -->
   <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
@@ -29,7 +31,9 @@
     <param name="stand_time" value="$(arg stand_time)"/>
     <param name="result_file" value="$(arg result_file)"/>
     <param name="drive" value="$(arg drive)"/>
+    <!-- The assist chain must be up before the reset: its commands reach the gait through the mux. -->
+    <rosparam param="required_topics" if="$(arg assist)">[/assist/cmd_vel_stamped, /cmd_vel_stamped]</rosparam>
     <param name="record_prefix" value="$(arg prefix)" if="$(arg record)"/>
-    <param name="record_launch_args" value="trial.launch profile=$(arg profile) overrides=$(arg overrides) gait=$(arg gait) drive=$(arg drive) nodelet=$(arg nodelet)"/>
+    <param name="record_launch_args" value="trial.launch profile=$(arg profile) overrides=$(arg overrides) gait=$(arg gait) drive=$(arg drive) nodelet=$(arg nodelet) assist=$(arg assist)"/>
   </node>
 </launch>

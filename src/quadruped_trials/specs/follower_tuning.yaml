@@ -2,8 +2,6 @@
 # against the command ripple and the handle-force ripple, with the simulated worker walking at 0.15 m/s
 # behind the handle. The parameter names are the follower's (force_follower/...): the spec format is generic
 # (parameter path -> values), so a parameter added to the follower needs no change here or in the code.
-# Needs force_follower and the command mux running in sim.launch (quadruped_assist); without them the trial
-# still runs and the rows say that /assist/cmd_vel is missing.
 name: follower_tuning
 time_limit: 300
 workers: 2
@@ -11,11 +9,12 @@ base:
   settle: 3.0
   stand_time: 1.0
   profile: [[12.0, 0.0, 0.0, 0.0]]       # the trial's length [s]
+  assist: true                           # force_follower and command_mux in the trial (sim.launch assist:=true)
   drive: none                            # no command from the driver: the follower drives
   sim_node/human/mode: walker
   sim_node/human/profile: constant
   sim_node/human/speed: 0.15             # [m/s]
-  sim_node/human/start_time: 1.0         # [s]
+  sim_node/human/start_time: 3.0         # [s] after the stand-up (1.5 s) and stand_time
   sim_node/physics/seed: 1
   force_follower/mode: admittance
 grid:

@@ -2,7 +2,8 @@
 """A simulated trial recorded by record.launch (quadruped_trials' trial runner: its own master; the trial
 driver starts the recorder with the simulator held, before the reset that begins the trial), run twice at once:
 0. the same trial twice: identical live measurements, and every message of the two bags' timelines identical
-   (/sim/ground_truth, /joint_states, /imu/data, /gait/state; header seq aside), none lost;
+   (/sim/ground_truth, /joint_states, /imu/data, /gait/state; header seq aside), none lost; the same for an assist
+   trial (the simulated worker pulls, the force follower drives), with the force chain's topics too;
 1. analysed offline: the bag's mean speed agrees with the live /sim/ground_truth measurement within 2 %;
    the parameters, git revision and launch arguments are beside the bag and in it; no /clock in the bag;
 2. its /imu/data_raw replayed twice through attitude_node: identical both times, and within 0.1 deg RMS
@@ -25,6 +26,11 @@ from quadruped_trials import trial
 
 PROFILE = [[3.0, 0.15, 0.0, 0.0], [2.0, 0.10, 0.0, 0.3]]  # [s, m/s, m/s, rad/s]
 COMPARED = ("/sim/ground_truth", "/joint_states", "/imu/data", "/gait/state")
+# The walker of specs/follower_tuning.yaml at 0.15 m/s, admittance follower; the driver sends nothing.
+ASSIST = {"profile": [[7.0, 0.0, 0.0, 0.0]], "settle": 3.0, "assist": True, "drive": "none",
+          "sim_node/human/mode": "walker", "sim_node/human/profile": "constant", "sim_node/human/speed": 0.15,
+          "sim_node/human/start_time": 3.0, "sim_node/physics/seed": 1, "force_follower/mode": "admittance"}
+ASSIST_COMPARED = COMPARED + ("/loadcell/force", "/assist/cmd_vel_stamped", "/cmd_vel_stamped")
 
 
 def bag_messages(path, topic):
@@ -54,6 +60,14 @@ class RecordAnalyzeReplay(unittest.TestCase):
         cls.row = trial.run(dict(params), cls.dir, time_limit=400.0, plots=True)
         t.join()
         cls.twin = twin
+        # The force-following chain in a trial: the simulated worker pulls the handle, the follower drives.
+        cls.assist = [{}, {}]
+        runs = [threading.Thread(target=lambda i=i: cls.assist[i].update(trial.run(
+            dict(ASSIST), os.path.join(cls.dir, "assist%d" % i), time_limit=400.0, plots=False))) for i in (0, 1)]
+        for t in runs:
+            t.start()
+        for t in runs:
+            t.join()
         print("trial row: %s" % json.dumps({k: cls.row.get(k) for k in ("status", "error", "wall_time", "live")},
                                            default=str))
         print("twin row: %s" % json.dumps({k: twin.get(k) for k in ("status", "error", "wall_time")}, default=str))
@@ -64,24 +78,38 @@ class RecordAnalyzeReplay(unittest.TestCase):
                 tail = f.read()[-3000:]
             self.fail("trial %s: %s\n%s" % (self.row["status"], self.row.get("error"), tail))
 
-    def test_0_same_trial_twice(self):
-        self.assertEqual(self.twin.get("status"), "ok", "twin: %s" % self.twin.get("error"))
-        self.assertEqual(self.row["live"]["live"], self.twin["live"]["live"], "live measurements differ")
-        t1_ns = int(round(self.row["live"]["t1"] * 1e9))
-        for topic in COMPARED:
-            a = bag_messages(self.row["bag"], topic)
-            b = bag_messages(self.twin["bag"], topic)
+    def same_trial(self, name, row, twin, topics):
+        for r in (row, twin):
+            self.assertEqual(r.get("status"), "ok", "%s: %s (log %s)" % (name, r.get("error"), r.get("log")))
+        self.assertEqual(row["live"]["live"], twin["live"]["live"], "%s: live measurements differ" % name)
+        self.assertFalse(row["live"]["fallen"], name)
+        t1_ns = int(round(row["live"]["t1"] * 1e9))
+        for topic in topics:
+            a = bag_messages(row["bag"], topic)
+            b = bag_messages(twin["bag"], topic)
             # The simulator runs on a little after the window (until the driver holds it for the recorder).
             stamps = sorted(k for k in a if k <= t1_ns)
-            print("RESULT same trial twice: %s: %d messages up to t1, %d / %d in the bags" % (
-                topic, len(stamps), len(a), len(b)))
-            self.assertLessEqual(stamps[0], 3300000, "%s: the bag does not begin at the trial's t = 0" % topic)
+            print("RESULT %s twice: %s: %d messages up to t1, %d / %d in the bags" % (
+                name, topic, len(stamps), len(a), len(b)))
+            force_chain = topic in ASSIST_COMPARED[len(COMPARED):]  # 80 Hz on the 3.3 ms grid, commands + 20 ms
+            first = (0.0132 + 0.02 if force_chain else 0.0033) * 1e9
+            self.assertLessEqual(stamps[0], first, "%s: the bag does not begin at the trial's t = 0" % topic)
             self.assertEqual(stamps, sorted(k for k in b if k <= t1_ns), "%s: the bags hold other stamps" % topic)
-            period = np.diff(stamps)
-            self.assertEqual(int(period.max()), int(period.min()), "%s: messages lost in a bag" % topic)
+            if not force_chain:
+                period = np.diff(stamps)
+                self.assertEqual(int(period.max()), int(period.min()), "%s: messages lost in a bag" % topic)
             differ = [k for k in stamps if a[k] != b[k]]
             self.assertEqual(differ, [], "%s: %d messages differ, first at %s ns" % (
                 topic, len(differ), differ[:1]))
+
+    def test_0_same_trial_twice(self):
+        self.same_trial("trial", self.row, self.twin, COMPARED)
+
+    def test_0b_same_assist_trial_twice(self):
+        self.same_trial("assist trial", self.assist[0], self.assist[1], ASSIST_COMPARED)
+        live = self.assist[0]["live"]["live"]["forward"]
+        print("RESULT assist trial: the robot followed the 0.15 m/s walker at %.5f m/s" % live)
+        self.assertAlmostEqual(live, 0.15, delta=0.015)
 
     def test_mean_speed_agrees_with_live(self):
         live = self.row["live"]["live"]["forward"]

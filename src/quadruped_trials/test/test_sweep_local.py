@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""A sweep of 4 short simulated trials on a LocalCluster of 2 workers; every trial's metrics agree with the
-same trial run alone within that trial's run-to-run spread (TOLERANCE, measured: package README). A resumed
-sweep runs nothing again. A failing trial and a hung one are rows with their logs, and the sweep goes on."""
+"""A sweep of 4 short simulated trials on a LocalCluster of 2 workers; every trial's metrics are those of the
+same trial run alone, exactly (the trial driver holds the simulator across the reset and the schedule: package
+README). A resumed sweep runs nothing again. A failing trial and a hung one are rows with their logs, and the sweep goes on."""
 import io
 import json
 import os
@@ -12,7 +12,7 @@ import unittest
 import rostest
 
 from quadruped_trials import sweep, trial
-from quadruped_trials.reference_trials import SPEC, TOLERANCE
+from quadruped_trials.reference_trials import SPEC, METRICS
 
 
 class SweepLocal(unittest.TestCase):
@@ -42,18 +42,21 @@ class SweepLocal(unittest.TestCase):
         self.assertTrue(os.path.exists(os.path.join(out, "best.csv")))
         for r in rows:
             self.assertIsNotNone(r["metrics"], r)
-            missing = [n for n in TOLERANCE if r["metrics"].get(n) is None]
+            missing = [n for n in METRICS if r["metrics"].get(n) is None]
             self.assertEqual(missing, [], "sweep row %s lacks %s: %s" % (r["key"], missing, r.get("unavailable")))
             alone = trial.run(sweep.trial_params(r["params"]), os.path.join(self.dir, "alone", r["key"]),
                               time_limit=300.0)
             self.assertEqual(alone["status"], "ok", alone.get("error"))
-            missing = [n for n in TOLERANCE if alone["metrics"].get(n) is None]
+            missing = [n for n in METRICS if alone["metrics"].get(n) is None]
             self.assertEqual(missing, [], "alone run lacks %s: %s" % (missing, alone.get("unavailable")))
-            for name, tol in TOLERANCE.items():
-                a, b = r["metrics"][name], alone["metrics"][name]
-                print("RESULT %s %s: sweep %.5f alone %.5f difference %.5f (tolerance %.5f)" % (
-                    json.dumps(r["params"]), name, a, b, a - b, tol))
-                self.assertLess(abs(a - b), tol, "%s of %s" % (name, r["params"]))
+            for name in sorted(set(r["metrics"]) | set(alone["metrics"])):
+                a, b = r["metrics"].get(name), alone["metrics"].get(name)
+                if name in METRICS:
+                    print("RESULT %s %s: sweep %r alone %r" % (json.dumps(r["params"]), name, a, b))
+                # A bag that lost messages (rosbag record's 100-message queues after the recorder was starved)
+                # gives other figures from the same trial: the gaps are in the message.
+                self.assertEqual(a, b, "%s of %s: sweep %r, alone %r (recorder_gaps %s and %s)" % (
+                    name, r["params"], a, b, r["metrics"].get("recorder_gaps"), alone["metrics"].get("recorder_gaps")))
         # Resume: everything is done, nothing runs again.
         progress = io.StringIO()
         again = sweep.run_sweep(SPEC, out, workers=2, stream=progress)

@@ -16,7 +16,11 @@ Typical trial:
     end = driver.start_trial([(2.0, 0.1, 0.0, 0.0), (3.0, 0.0, 0.0, 0.5)], start=3.0)
     driver.wait_until(end + 0.5)     # sim time, joined to the lockstep through /clock
 """
+import os
+import socket
+import subprocess
 import time
+import xmlrpc.client
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
@@ -31,6 +35,50 @@ from std_srvs.srv import Empty, SetBool
 # Diagnostics that say a cycle ran without one of its inputs (then the run is not reproducible).
 FALLBACKS = ("missed deadlines", "held cycles run without their /imu/data (wait bound passed)",
              "cmd_vel_stamped late (stamp before the last cycle)")
+
+
+def free_port():
+    """A TCP port free right now (someone may take it before it is bound: see own_master)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _parent_pid(pid):
+    with open("/proc/%d/stat" % pid) as f:
+        return int(f.read().rsplit(")", 1)[1].split()[1])
+
+
+def own_master(env, prefix=(), log=None, attempts=10, timeout=20.0):
+    """Starts a ROS master of its own on a free port, in its own session (stop it with os.killpg); returns
+    (process, uri). `roslaunch -p PORT` joins whatever master already answers on PORT: another trial's that took
+    the port between free_port() and the bind. This one checks that the master answering is the one it started
+    (its pid, or the pid of the child of `prefix`, e.g. ["timeout", "600"]) and tries another port if not."""
+    out = log if log is not None else subprocess.DEVNULL
+    for _ in range(attempts):
+        port = free_port()
+        uri = "http://127.0.0.1:%d" % port
+        master = subprocess.Popen(list(prefix) + ["rosmaster", "--core", "-p", str(port)], env=env, stdout=out,
+                                  stderr=subprocess.STDOUT, start_new_session=True)
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and master.poll() is None:
+            try:
+                code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/own_master")
+                if code == 1 and master.pid in (pid, _parent_pid(pid)):
+                    return master, uri
+            except (OSError, xmlrpc.client.Error):
+                pass  # not up yet, or not a master
+            time.sleep(0.1)
+        try:
+            os.killpg(master.pid, 9)
+        except ProcessLookupError:
+            pass
+        master.wait()
+    raise RuntimeError("no master of its own after %d ports" % attempts)
+
+
+# [s, sim] the old timeline must have run this long before a /sim/reset (see restart()).
+OLD_TIMELINE_MIN = 2.0
 
 
 class TrialError(RuntimeError):
@@ -151,13 +199,16 @@ class TrialDriver:
             raise TrialError("sim/pause %s refused: %s" % (pause, reply.message))
 
     def restart(self, settle=0.1, while_held=None, run_on=True):
-        """The new timeline, held at t = 0: sim/pause, while_held() (e.g. start a recorder: it then gets the whole
+        """The new timeline, held at t = 0: once the old one has run OLD_TIMELINE_MIN s, sim/pause, while_held() (e.g. start a recorder: it then gets the whole
         new timeline), /sim/reset (sim, attitude filter and gait start over at t = 0; the held sim publishes its
         t = 0 state and holds after the gait's answer), and waits until the gait has answered t = 0: it has
         restarted (dropping the old timeline's scheduled commands), so commands sent from now on belong to the new
         timeline. run_on: run on and wait until sim time `settle` [s]. Holding changes nothing in the run
         (quadruped_sim README, sim/pause)."""
         self.reset.wait_for_service(timeout=self.wall_timeout)
+        # Every node must see the jump back as one: the force follower takes a stamp less than its clock_jump_back
+        # (1 s) before the last one for a late sample, not for a new timeline.
+        self.wait_until(OLD_TIMELINE_MIN)
         self.hold(True)
         if while_held is not None:
             while_held()

@@ -1,4 +1,5 @@
-"""record.launch started and stopped from a trial driver (trial_driver), and the check that it is connected.
+"""record.launch started and stopped from a trial driver (trial_driver), and the checks that it, or the whole
+graph, is connected.
 
 A recorder that subscribes is not yet recording: each publisher connects to it a moment later (TCPROS). The
 trial driver holds the simulator (sim/pause) while unconnected() is not empty, so the bag holds the trial from
@@ -18,26 +19,48 @@ class RecorderError(RuntimeError):
     pass
 
 
-def unconnected(master_uri, node, required=()):
-    """[(topic, publisher)] that `node` subscribes but is not connected to yet; topics of `required` that `node`
-    does not subscribe yet count as ("topic", None)."""
+def unconnected(master_uri, node=None, required=()):
+    """[(topic, publisher, subscriber)] of the links not connected yet: of every topic `node` subscribes (None:
+    every subscriber of every topic). Topics of `required` that have no publisher yet, or that `node` does not
+    subscribe yet, count as (topic, None, node)."""
     master = xmlrpc.client.ServerProxy(master_uri)
     code, msg, (pubs, subs, _) = master.getSystemState(CALLER)
     if code != 1:
         raise RecorderError("master getSystemState: %s" % msg)
     publishers = dict(pubs)
-    subscribed = {topic for topic, nodes in subs if node in nodes}
-    missing = [(t, None) for t in required if t not in subscribed]
+    subscribers = {topic: [n for n in nodes if node is None or n == node] for topic, nodes in subs}
+    missing = [(t, None, node) for t in required
+               if not publishers.get(t) or (node is not None and not subscribers.get(t))]
     bus = {}
-    for topic in sorted(subscribed):
-        for pub in publishers.get(topic, []):
-            if pub == node:
-                continue
-            if pub not in bus:
-                bus[pub] = _outbound(master, pub)
-            if (topic, node) not in bus[pub]:
-                missing.append((topic, pub))
+    for topic in sorted(subscribers):
+        for sub in subscribers[topic]:
+            for pub in publishers.get(topic, []):
+                if pub == sub or pub == CALLER:
+                    continue
+                if pub not in bus:
+                    bus[pub] = _outbound(master, pub)
+                if (topic, sub) not in bus[pub]:
+                    missing.append((topic, pub, sub))
     return missing
+
+
+def describe(missing):
+    return ", ".join("%s from %s to %s" % (t, p or "(no publisher or not subscribed)", s or "any")
+                     for t, p, s in missing[:10]) + (" and %d more" % (len(missing) - 10) if len(missing) > 10 else "")
+
+
+def wait_connected(master_uri, timeout, node=None, required=(), alive=lambda: True):
+    """Until unconnected(master_uri, node, required) is empty (RecorderError after timeout [s, wall])."""
+    end = time.monotonic() + timeout
+    missing = []
+    while time.monotonic() < end:
+        if not alive():
+            raise RecorderError("stopped while waiting for connections")
+        missing = unconnected(master_uri, node, required)
+        if not missing:
+            return
+        time.sleep(0.05)
+    raise RecorderError("not connected after %.0f s: %s" % (timeout, describe(missing)))
 
 
 def _outbound(master, pub):
@@ -70,17 +93,7 @@ class Recorder:
 
     def wait_connected(self, timeout):
         """Until the recorder subscribes REQUIRED and every publisher of what it subscribes is connected to it."""
-        end = time.monotonic() + timeout
-        missing = None
-        while time.monotonic() < end:
-            if self.proc.poll() is not None:
-                raise RecorderError("record.launch exited with %s" % self.proc.returncode)
-            missing = unconnected(self.master_uri, self.NODE, self.REQUIRED)
-            if not missing:
-                return
-            time.sleep(0.05)
-        raise RecorderError("the recorder is not connected after %.0f s: %s" % (
-            timeout, ", ".join("%s from %s" % (t, p or "(not subscribed)") for t, p in missing)))
+        wait_connected(self.master_uri, timeout, self.NODE, self.REQUIRED, alive=lambda: self.proc.poll() is None)
 
     def stop(self, timeout=30.0):
         """SIGINT (roslaunch stops rosbag record, which closes the bag); SIGTERM, SIGKILL if it hangs. Returns

@@ -17,7 +17,9 @@ import time
 import numpy as np
 import yaml
 
-from . import bagdata, metrics, trial
+from quadruped_gait.trial import own_master
+
+from . import bagdata, metrics
 
 WINDOW = 8  # samples in flight at most once the filter answers (attitude_node's /imu/data queue is 10)
 START_MARGIN = 0.02  # [s] past the filter's init_duration before waiting for its first answer
@@ -31,18 +33,6 @@ def attitude_params(bag_params):
     path = os.path.join(rospkg.RosPack().get_path("quadruped_bringup"), "config", "attitude.yaml")
     with open(path) as f:
         return yaml.safe_load(f), path
-
-
-def _wait_master(uri, timeout=30.0):
-    import xmlrpc.client
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        try:
-            xmlrpc.client.ServerProxy(uri).getPid("/replay")
-            return True
-        except OSError:
-            time.sleep(0.1)
-    return False
 
 
 def live_start_ns(raw_ns, live_ns, init_duration):
@@ -72,16 +62,13 @@ def replay(bag_path, params=None, timeout=300.0, start_ns=None):
     bag = bagdata.open_bag(bag_path)
     bag.close()
     home = tempfile.mkdtemp(prefix="replay_attitude_")
-    port = trial.free_port()
-    uri = "http://localhost:%d" % port
-    env = dict(os.environ, ROS_MASTER_URI=uri, ROS_HOME=home, ROS_LOG_DIR=os.path.join(home, "log"))
+    env = dict(os.environ, ROS_HOME=home, ROS_LOG_DIR=os.path.join(home, "log"))
     procs = []
     log = open(os.path.join(home, "replay.log"), "w")
     try:
-        procs.append(subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env, stdout=log,
-                                      stderr=subprocess.STDOUT, start_new_session=True))
-        if not _wait_master(uri):
-            raise RuntimeError("replay: the master on port %d did not start" % port)
+        master_proc, uri = own_master(env, log=log)
+        env["ROS_MASTER_URI"] = uri
+        procs.append(master_proc)
         import xmlrpc.client
         master = xmlrpc.client.ServerProxy(uri)
         master.setParam("/replay", "/attitude_node", att)

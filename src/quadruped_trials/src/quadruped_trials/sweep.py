@@ -122,7 +122,7 @@ def run_task(params, out_dir, time_limit, plots):
 
 def _flat(row):
     out = {"key": row.get("key"), "status": row.get("status"), "wall_time": row.get("wall_time"),
-           "error": row.get("error", ""), "log": row.get("log")}
+           "error": row.get("error", ""), "warning": row.get("warning", ""), "log": row.get("log")}
     for k, v in sorted((row.get("params") or {}).items()):
         out["param:" + k] = json.dumps(v) if isinstance(v, (list, dict)) else v
     live = (row.get("live") or {}).get("live") or {}

@@ -4,11 +4,12 @@ import hashlib
 import json
 import os
 import signal
-import socket
 import subprocess
 import time
 
 import yaml
+
+from quadruped_gait.trial import own_master
 
 from . import metadata
 
@@ -19,14 +20,7 @@ from . import metadata
 RECORDED_RTF = 1.0
 
 # Keys of a trial's parameters that are not ROS parameters.
-SPECIAL = ("profile", "settle", "stand_time", "gait", "drive", "real_time_factor", "nodelet")
-
-
-def free_port():
-    """A TCP port free right now (the master binds it a moment later; a clash is retried by run())."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+SPECIAL = ("profile", "settle", "stand_time", "gait", "drive", "real_time_factor", "nodelet", "assist")
 
 
 def nest(flat):
@@ -69,7 +63,7 @@ def _kill_group(proc, grace=10.0):
             return
 
 
-def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=False, retries=1):
+def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=False):
     """Run one trial. params: {'profile': [[dur, vx, vy, wz], ...], 'settle': s, 'gait': preset,
     '<node>/<param path>': value, ...}. Returns the row: status (ok | failed | timeout), wall time, log,
     bag, the live measurement, and the bag's metrics (analyze_trial's)."""
@@ -83,27 +77,29 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
     result_file = os.path.join(out_dir, "live.json")
     log_path = os.path.join(out_dir, "launch.log")
     row = {"params": params, "out_dir": out_dir, "log": log_path, "bag": prefix + ".bag" if record else None}
-    for attempt in range(retries + 1):
-        for stale in (result_file, prefix + ".bag", prefix + ".bag.active"):
-            if os.path.exists(stale):
-                os.remove(stale)
-        port = free_port()
-        env = dict(os.environ)
-        env["ROS_MASTER_URI"] = "http://localhost:%d" % port
-        env["ROS_HOME"] = os.path.join(out_dir, "ros_home")
-        env["ROS_LOG_DIR"] = os.path.join(env["ROS_HOME"], "log")
-        os.makedirs(env["ROS_LOG_DIR"], exist_ok=True)
-        cmd = ["roslaunch", "-p", str(port), "quadruped_trials", "trial.launch", "prefix:=" + prefix,
-               "record:=%s" % ("true" if record else "false"), "overrides:=" + overrides,
-               "profile:=" + json.dumps(params.get("profile", [[4.0, 0.15, 0.0, 0.0]])),
-               "settle:=%s" % params.get("settle", 1.0), "stand_time:=%s" % params.get("stand_time", 1.0),
-               "gait:=%s" % params.get("gait", "trot"), "drive:=%s" % params.get("drive", "schedule"),
-               "nodelet:=%s" % ("true" if params.get("nodelet", False) else "false"),
-               "real_time_factor:=%s" % params.get("real_time_factor", RECORDED_RTF if record else 0.0),
-               "result_file:=" + result_file]
-        row["command"] = " ".join(cmd)
-        start = time.monotonic()
-        with open(log_path, "w") as log:
+    for stale in (result_file, prefix + ".bag", prefix + ".bag.active"):
+        if os.path.exists(stale):
+            os.remove(stale)
+    env = dict(os.environ)
+    env["ROS_HOME"] = os.path.join(out_dir, "ros_home")
+    env["ROS_LOG_DIR"] = os.path.join(env["ROS_HOME"], "log")
+    os.makedirs(env["ROS_LOG_DIR"], exist_ok=True)
+    cmd = ["roslaunch", "quadruped_trials", "trial.launch", "prefix:=" + prefix,
+           "record:=%s" % ("true" if record else "false"), "overrides:=" + overrides,
+           "profile:=" + json.dumps(params.get("profile", [[4.0, 0.15, 0.0, 0.0]])),
+           "settle:=%s" % params.get("settle", 1.0), "stand_time:=%s" % params.get("stand_time", 1.0),
+           "gait:=%s" % params.get("gait", "trot"), "drive:=%s" % params.get("drive", "schedule"),
+           "nodelet:=%s" % ("true" if params.get("nodelet", False) else "false"),
+           "assist:=%s" % ("true" if params.get("assist", False) else "false"),
+           "real_time_factor:=%s" % params.get("real_time_factor", RECORDED_RTF if record else 0.0),
+           "result_file:=" + result_file]
+    row["command"] = " ".join(cmd)
+    start = time.monotonic()
+    with open(log_path, "w") as log:
+        # A master of its own: `roslaunch -p PORT` would join another trial's master that took the port first.
+        master, env["ROS_MASTER_URI"] = own_master(env, log=log)
+        row["master"] = env["ROS_MASTER_URI"]
+        try:
             # The trial driver starts the recorder itself, with the simulator held, before the reset that begins
             # the trial (scripts/trial_driver): the bag holds the trial from its t = 0 state.
             proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
@@ -114,13 +110,9 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
             except subprocess.TimeoutExpired:
                 rc, status = None, "timeout"
             _kill_group(proc)
-        row.update({"status": status, "returncode": rc, "wall_time": time.monotonic() - start, "port": port,
-                    "attempt": attempt})
-        with open(log_path) as f:
-            text = f.read()
-        if status == "failed" and "Address already in use" in text and attempt < retries:
-            continue  # the port was taken between free_port() and the master's bind
-        break
+        finally:
+            _kill_group(master)
+    row.update({"status": status, "returncode": rc, "wall_time": time.monotonic() - start})
     live = None
     if os.path.exists(result_file):
         with open(result_file) as f:
@@ -141,6 +133,11 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
             a = analysis.analyze(prefix + ".bag", os.path.join(out_dir, "analysis"), plots=plots)
             row["metrics"] = a["metrics"]
             row["unavailable"] = a["unavailable"]
+            gaps = a["metrics"].get("recorder_gaps") or 0
+            if gaps:
+                # The trial is the same; the bag is not complete (rosbag record starved past its topic queues).
+                row["warning"] = ("the bag lost messages (%d recorder gaps): its metrics may differ from another run "
+                                  "of the same trial; live.json is complete" % gaps)
         except BagError as e:
             row["status"] = "failed"
             row["error"] = "analysis: %s" % e
