@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Regenerates the README tour's figures in docs/img/ with the project's own tools:
-#   1. one simulated assist trial (sim.launch assist:=true, the walker human model pulling the handle at
-#      0.10, 0.15 then 0.05 m/s, fixed seed), recorded by record.launch in its own master;
+#   1. one simulated assist trial (run_trial: sim.launch assist:=true, the walker human model pulling the handle at
+#      0.10, 0.15 then 0.05 m/s, fixed seed), recorded by record.launch in its own master from its t = 0 state;
 #   2. rosrun quadruped_trials analyze_trial on the bag: a selection of its plots and metrics;
 #   3. rviz screenshots of the bag replayed by replay.launch on a virtual X server (Xvfb, Mesa software GL).
 # Usage (after bash ci/build.sh): bash docs/make_tour_figures.sh [WORKDIR]   (default logs/tour, not committed)
-#   TOUR_PORT (11471): the ROS master's port, so that it does not meet another master on this machine.
+#   TOUR_PORT (11471): the ROS master's port of the replay (step 3), so that it does not meet another master.
 #   TOUR_SCREENSHOTS=0 skips step 3.
 # Debian packages it needs beyond ci/debian-packages.txt (CI does not run this script):
 #   xvfb (Xvfb), imagemagick (import), libgl1-mesa-dri (software OpenGL for rviz), python3-pil.
@@ -16,7 +16,6 @@ ws_source
 cd "$WS"
 work="${1:-$WS/logs/tour}"
 port="${TOUR_PORT:-11471}"
-end_time=27.0  # [s, sim] the trial ends here (the walker's last step starts at 20 s)
 img="$WS/docs/img"
 mkdir -p "$work" "$img"
 work="$(cd "$work" && pwd)"
@@ -70,32 +69,21 @@ while now[0] < target:
 EOF
 }
 
-echo "tour: trial in $work (master on port $port)"
-rm -f "$work"/assist.bag "$work"/assist.bag.active "$work"/assist.*.yaml "$work"/rviz_*.png
-cat > "$work/walker.yaml" << 'EOF'
-# sim_node overrides of the tour's trial (loaded over config/sim.yaml)
-physics:
-  seed: 1
-human:
-  mode: walker
-  profile: steps
-  start_time: 8.0
-  step_times: [8.0, 14.0, 20.0]
-  step_speeds: [0.10, 0.15, 0.05]
-EOF
-# As a user does it: the simulator first (its roslaunch starts the master and sets /use_sim_time, so that the
-# recorder stamps in sim time), then the recorder; the walker starts at t = 8 s, long after both are up.
-start_group "$work/sim.log" roslaunch -p "$port" quadruped_bringup sim.launch assist:=true \
-  sim_overrides:="$work/walker.yaml"
-wait_sim_time 0.5
-start_group "$work/record.log" roslaunch -p "$port" quadruped_bringup record.launch prefix:="$work/assist" \
-  launch_args:="sim.launch assist=true sim_overrides=walker.yaml (docs/make_tour_figures.sh)"
-wait_sim_time "$end_time"
-cleanup
-test -s "$work/assist.bag" || { echo "tour: no bag (see $work/record.log)"; exit 1; }
+echo "tour: trial in $work"
+rm -rf "$work/trial" "$work"/rviz_*.png
+# The trial runner (quadruped_trials run_trial: its own master, the simulator held while the recorder connects, then
+# /sim/reset) records the trial from its t = 0 state: the same figures every run. The walker starts at t = 8 s and
+# steps its speed at 14 s and 20 s; the trial ends at 27 s (stand-up 1.5 s + 1 s standing + 24.5 s).
+rosrun quadruped_trials run_trial --out "$work/trial" --profile '[[24.5, 0, 0, 0]]' --settle 5.5 \
+  --param assist=true --param drive=none --param sim_node/physics/seed=1 --param sim_node/human/mode=walker \
+  --param sim_node/human/profile=steps --param sim_node/human/start_time=8.0 \
+  --param 'sim_node/human/step_times=[8.0, 14.0, 20.0]' --param 'sim_node/human/step_speeds=[0.10, 0.15, 0.05]' \
+  --time-limit 600 > "$work/run_trial.log" 2>&1 || { echo "tour: the trial failed (see $work/run_trial.log)"; exit 1; }
+bag="$work/trial/trial.bag"
+test -s "$bag" || { echo "tour: no bag (see $work/trial/launch.log)"; exit 1; }
 
 rm -rf "$work/analysis"
-rosrun quadruped_trials analyze_trial "$work/assist.bag" --out "$work/analysis" --leg fr
+rosrun quadruped_trials analyze_trial "$bag" --out "$work/analysis" --leg fr
 
 if [ "${TOUR_SCREENSHOTS:-1}" != 0 ]; then
   display=":${TOUR_DISPLAY:-71}"
@@ -103,7 +91,7 @@ if [ "${TOUR_SCREENSHOTS:-1}" != 0 ]; then
   sleep 2
   # Replay at half speed from 6 s into the bag; capture at 17 s and 26 s of sim time (the bag's stamps and clock).
   start_group "$work/replay.log" env DISPLAY="$display" LIBGL_ALWAYS_SOFTWARE=1 \
-    roslaunch -p "$port" quadruped_bringup replay.launch bag:="$work/assist.bag" rate:=0.5 start:=6
+    roslaunch -p "$port" quadruped_bringup replay.launch bag:="$bag" rate:=0.5 start:=6
   n=0
   for t in 17.0 26.0; do
     wait_sim_time "$t" 120

@@ -21,14 +21,13 @@ Prints the figures (they end up in the test log).
 """
 import bisect
 import math
-import threading
 import unittest
 
 import dynamic_reconfigure.client
 import rospy
 import rostest
 from nav_msgs.msg import Odometry
-from quadruped_gait.trial import TrialDriver
+from quadruped_gait.trial import Timeline, TrialDriver
 from std_msgs.msg import Bool
 
 
@@ -59,27 +58,15 @@ def sway_rms(times, values, t0, t1, period):
 
 class SimSway(unittest.TestCase):
     def setUp(self):
-        self.lock = threading.Lock()
-        self.samples = []  # (t, x, y, roll, pitch, yaw) of the current timeline
         self.fallen = False
-        rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=None, tcp_nodelay=True)
+        self.truth = Timeline("sim/ground_truth", Odometry, lambda m: (
+            m.header.stamp.to_sec(), m.pose.pose.position.x, m.pose.pose.position.y)
+            + roll_pitch_yaw(m.pose.pose.orientation))  # (t, x, y, roll, pitch, yaw)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
         self.driver = TrialDriver()
 
-    def on_truth(self, msg):
-        p = msg.pose.pose
-        t = msg.header.stamp.to_sec()
-        with self.lock:
-            if self.samples and t < self.samples[-1][0]:
-                self.samples = []  # /sim/reset: a new timeline
-            self.samples.append((t, p.position.x, p.position.y) + roll_pitch_yaw(p.orientation))
-
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
-
-    def last_stamp(self):
-        with self.lock:
-            return self.samples[-1][0] if self.samples else -1.0
 
     def run_once(self, posture, client):
         vx = rospy.get_param("~vx", 0.15)
@@ -96,9 +83,8 @@ class SimSway(unittest.TestCase):
         t0, t1 = start + settle, start + settle + duration
         t_end = t1 + 0.5 * period
         d.wait_until(t_end + 0.01)
-        d.wait_for(lambda: self.last_stamp() >= t_end - 0.0034, "ground truth up to t = %.3f s" % t_end)
-        with self.lock:
-            samples = [s for s in self.samples if t0 - 0.5 * period - 0.01 <= s[0] <= t_end]
+        d.wait_for(lambda: self.truth.last_stamp() >= t_end - 0.0034, "ground truth up to t = %.3f s" % t_end)
+        samples = self.truth.between(t0 - 0.5 * period - 0.01, t_end)
         window = [s for s in samples if t0 <= s[0] <= t1]
         expected = int(round(duration / 0.0033))
         self.assertGreaterEqual(len(window), expected, "ground truth incomplete: %d of %d samples" % (

@@ -25,13 +25,12 @@ Parameters (private):
 Prints the measured figures (they end up in the test log).
 """
 import math
-import threading
 import unittest
 
 import rospy
 import rostest
 from nav_msgs.msg import Odometry
-from quadruped_gait.trial import TrialDriver
+from quadruped_gait.trial import Timeline, TrialDriver
 from std_msgs.msg import Bool
 
 
@@ -47,25 +46,12 @@ def tilt_of(q):
 
 class SimWalk(unittest.TestCase):
     def setUp(self):
-        self.lock = threading.Lock()
-        self.samples = []  # (t, x, y, z, yaw, tilt) of the current timeline
         self.fallen = False
-        rospy.Subscriber("sim/ground_truth", Odometry, self.on_truth, queue_size=None, tcp_nodelay=True)
+        self.truth = Timeline("sim/ground_truth", Odometry, lambda m: (
+            m.header.stamp.to_sec(), m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z,
+            yaw_of(m.pose.pose.orientation), tilt_of(m.pose.pose.orientation)))  # (t, x, y, z, yaw, tilt)
         rospy.Subscriber("sim/fallen", Bool, self.on_fallen)
         self.driver = TrialDriver()
-
-    def on_truth(self, msg):
-        p = msg.pose.pose
-        t = msg.header.stamp.to_sec()
-        with self.lock:
-            if self.samples and t < self.samples[-1][0]:
-                self.samples = []  # /sim/reset: a new timeline
-            self.samples.append((t, p.position.x, p.position.y, p.position.z, yaw_of(p.orientation),
-                                 tilt_of(p.orientation)))
-
-    def last_stamp(self):
-        with self.lock:
-            return self.samples[-1][0] if self.samples else -1.0
 
     def on_fallen(self, msg):
         self.fallen = self.fallen or msg.data
@@ -98,9 +84,8 @@ class SimWalk(unittest.TestCase):
         self.fallen = False  # (the latched /sim/fallen of the reset has arrived: it precedes t = 0.1 s)
         t0, t1 = start + settle, start + settle + duration
         d.wait_until(t1 + 0.01)
-        d.wait_for(lambda: self.last_stamp() >= t1 - 0.0034, "ground truth up to t = %.3f s" % t1)
-        with self.lock:
-            window = [s for s in self.samples if t0 <= s[0] <= t1]
+        d.wait_for(lambda: self.truth.last_stamp() >= t1 - 0.0034, "ground truth up to t = %.3f s" % t1)
+        window = self.truth.between(t0, t1)
         self.assertGreater(len(window), 10, "no ground truth received")
         expected = int(round(duration / 0.0033))
         self.assertGreaterEqual(len(window), expected, "ground truth incomplete: %d of %d samples (recorder fell "

@@ -133,36 +133,49 @@ class SimNodeTest(unittest.TestCase):
         first = [p[0] for _, p in a]
         self.assertGreater(max(first) - min(first), 0.05)
 
+    def held_time(self, pause):
+        """Asks sim/pause to hold (again) and returns the sim time [s] of the report that request forces: the
+        state held after (the regular reports follow sim time, which stands while held)."""
+        cls = SimNodeTest
+        seq = cls.diag_seq
+        self.assertTrue(pause(True).success)
+        self.assertTrue(wait(lambda: cls.diag_seq > seq and cls.diag.get("paused") == "True", 20.0),
+                        "no diagnostics reporting the hold: %s" % cls.diag)
+        return float(cls.diag["sim time [s]"])
+
     def test_1b_pause_holds_and_changes_nothing(self):
-        """sim/pause holds the simulation after the answer of a state (nothing more published; a reset while held
-        publishes only its t = 0 state), and a run held twice is the run without a hold, state for state."""
+        """sim/pause holds the simulation after the answer of a state (no step while held, judged by the sim time
+        the node reports; a reset while held publishes only its t = 0 state), and a run held twice is the run without
+        a hold, state for state."""
         cls = SimNodeTest
         pause = rospy.ServiceProxy("/sim/pause", SetBool)
+
+        def last_stamp():
+            with cls.lock:
+                return cls.recording[-1][0] * 1e-9 if cls.recording else None
+
         reference = self.record_after_reset(300)
-        self.assertTrue(pause(True).success)
-        # Reported at once (the regular reports follow sim time, which stands now).
-        self.assertTrue(wait(lambda: (cls.diag or {}).get("paused") == "True", 20.0), "diagnostics: %s" % cls.diag)
-        time.sleep(0.3)  # the state of the step in progress may still be on its way
         with cls.lock:
             cls.recording = []
+        held = self.held_time(pause)
         rospy.ServiceProxy("/sim/reset", Empty)()
-        self.assertTrue(wait(lambda: len(cls.recording) >= 1, 20.0), "no t = 0 state after a reset while held")
-        time.sleep(0.5)
+        self.assertTrue(wait(lambda: last_stamp() == 0.0, 20.0), "no t = 0 state after a reset while held")
+        self.assertEqual(self.held_time(pause), 0.0, "the simulation stepped while held (held at %.4f s)" % held)
         with cls.lock:
-            self.assertEqual([s for s, _ in cls.recording], [0], "held after a reset: only its t = 0 state")
+            self.assertEqual([s for s, _ in cls.recording if s >= 0], [0], "held after a reset: only its t = 0 state")
         self.assertTrue(pause(False).success)
         self.assertTrue(wait(lambda: len(cls.recording) >= 100, 120.0), "no states after resuming")
-        self.assertTrue(pause(True).success)
-        time.sleep(0.3)
-        held = len(cls.recording)
-        time.sleep(0.5)
-        self.assertEqual(len(cls.recording), held, "states published while held")
+        held = self.held_time(pause)
+        self.assertTrue(wait(lambda: abs(last_stamp() - held) < 5e-5, 20.0),
+                        "the last state received (%s s) is not the one held after (%s s)" % (last_stamp(), held))
+        self.assertEqual(self.held_time(pause), held, "the simulation stepped while held")
+        n_held = len(cls.recording)
         self.assertTrue(pause(False).success)
         self.assertTrue(wait(lambda: len(cls.recording) >= 300, 120.0), "no states after resuming")
         with cls.lock:
             run, cls.recording = list(cls.recording[:300]), None
         self.assertEqual(run, reference, "a run held at t = 0 and after state %d differs from the run without a "
-                         "hold" % held)
+                         "hold" % n_held)
 
     def test_2_waits_for_a_silent_controller(self):
         self.assertTrue(wait(lambda: self.last_clock is not None, 10.0))

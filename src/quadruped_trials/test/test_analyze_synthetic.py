@@ -116,7 +116,7 @@ def write_bag(path, duration=6.0, topics=None, compression="lz4", chunk_threshol
                 c = Twist()
                 c.linear.x = SPEED if moving else 0.0
                 bag.write("/cmd_vel", c, st)
-            if k % 30 == 0 and want("/cmd_vel_stamped"):  # 10 Hz, stamped at the cycle it takes effect
+            if k % 15 == 0 and want("/cmd_vel_stamped"):  # 20 Hz, stamped at the cycle it takes effect
                 c = TwistStamped()
                 c.header.stamp = st
                 c.twist.linear.x = SPEED if moving else 0.0
@@ -218,6 +218,23 @@ class AnalyzeSynthetic(unittest.TestCase):
         self.assertIsNotNone(r["metrics"]["speed_error"])
         self.assertIn("/cmd_vel taken from /cmd_vel_stamped", r["notes"])
         self.assertNotIn("/cmd_vel", r["topics_missing"])
+
+    def test_scheduled_profile(self):
+        # Commands scheduled through gait/schedule_commands are on no topic: the trial driver's 'profile' event
+        # gives them (from t0 + 1 s, SPEED), ahead of /gait/state's command after the gait's limits.
+        bag = os.path.join(self.dir, "profile.bag")
+        write_bag(bag, duration=4.0, topics={"/joint_states", "/sim/ground_truth"})
+        with rosbag.Bag(bag, "a") as b:
+            for t, event in ((100.0, {"event": "profile", "start": 101.0, "steps": [[3.0, SPEED, 0.0, 0.0]]}),
+                             (104.0, {"event": "measure", "t0": 102.0, "t1": 103.9})):
+                b.write("/trial/event", String(data=yaml.safe_dump(event)), rospy.Time.from_sec(t))
+        out = os.path.join(self.dir, "profile")
+        rc, so, se = analyze(bag, out)
+        self.assertEqual(rc, 0, se)
+        with open(os.path.join(out, "metrics.json")) as f:
+            r = json.load(f)
+        self.assertAlmostEqual(r["metrics"]["mean_cmd_vx"], SPEED, places=6)
+        self.assertIn("/cmd_vel taken from /trial/event (profile)", r["notes"])
 
     def test_truncated_bag(self):
         bag = os.path.join(self.dir, "truncated.bag")

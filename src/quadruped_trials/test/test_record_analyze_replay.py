@@ -72,6 +72,13 @@ class RecordAnalyzeReplay(unittest.TestCase):
                                            default=str))
         print("twin row: %s" % json.dumps({k: twin.get(k) for k in ("status", "error", "wall_time")}, default=str))
 
+    @classmethod
+    def tearDownClass(cls):
+        if os.environ.get("KEEP_TRIAL_DIR"):
+            print("kept %s" % cls.dir)
+        else:
+            shutil.rmtree(cls.dir, ignore_errors=True)
+
     def setUp(self):
         if self.row["status"] != "ok":
             with open(self.row["log"]) as f:
@@ -81,8 +88,15 @@ class RecordAnalyzeReplay(unittest.TestCase):
     def same_trial(self, name, row, twin, topics):
         for r in (row, twin):
             self.assertEqual(r.get("status"), "ok", "%s: %s (log %s)" % (name, r.get("error"), r.get("log")))
+        for r in (row, twin):
+            # Preconditions of the comparison, named: every cycle ran with its inputs, the bag lost nothing.
+            self.assertEqual(r["live"].get("fallbacks"), {}, "%s: cycles ran without their inputs" % name)
+            self.assertEqual(r["metrics"]["recorder_gaps"], 0, "%s: rosbag record lost messages (starved)" % name)
         self.assertEqual(row["live"]["live"], twin["live"]["live"], "%s: live measurements differ" % name)
         self.assertFalse(row["live"]["fallen"], name)
+        differ = {k: (v, twin["metrics"].get(k)) for k, v in row["metrics"].items()
+                  if json.dumps(twin["metrics"].get(k)) != json.dumps(v)}  # (NaN equals NaN here)
+        self.assertEqual(differ, {}, "%s: the bags' metrics differ" % name)
         t1_ns = int(round(row["live"]["t1"] * 1e9))
         for topic in topics:
             a = bag_messages(row["bag"], topic)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A sweep of 4 short simulated trials on a LocalCluster of 2 workers; every trial's metrics are those of the
-same trial run alone, exactly (the trial driver holds the simulator across the reset and the schedule: package
-README). A resumed sweep runs nothing again. A failing trial and a hung one are rows with their logs, and the sweep goes on."""
+same trial run alone, exactly (the trial driver holds the simulator across the reset and the schedule:
+package README). A resumed sweep runs nothing again. A failing trial and a hung one are rows with their logs,
+and the sweep goes on."""
 import io
 import json
 import os

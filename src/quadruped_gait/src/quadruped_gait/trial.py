@@ -19,6 +19,7 @@ Typical trial:
 import os
 import socket
 import subprocess
+import threading
 import time
 import xmlrpc.client
 
@@ -49,6 +50,24 @@ def _parent_pid(pid):
         return int(f.read().rsplit(")", 1)[1].split()[1])
 
 
+class TimeoutTransport(xmlrpc.client.Transport):
+    """XML-RPC over HTTP with a socket timeout [s]: a node that accepts a connection and never answers must not
+    block a trial forever."""
+
+    def __init__(self, timeout=5.0):
+        super().__init__()
+        self._timeout = timeout
+
+    def make_connection(self, host):
+        conn = super().make_connection(host)
+        conn.timeout = self._timeout
+        return conn
+
+
+def xmlrpc_proxy(uri, timeout=5.0):
+    return xmlrpc.client.ServerProxy(uri, transport=TimeoutTransport(timeout))
+
+
 def own_master(env, prefix=(), log=None, attempts=10, timeout=20.0):
     """Starts a ROS master of its own on a free port, in its own session (stop it with os.killpg); returns
     (process, uri). `roslaunch -p PORT` joins whatever master already answers on PORT: another trial's that took
@@ -63,7 +82,7 @@ def own_master(env, prefix=(), log=None, attempts=10, timeout=20.0):
         end = time.monotonic() + timeout
         while time.monotonic() < end and master.poll() is None:
             try:
-                code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/own_master")
+                code, _, pid = xmlrpc_proxy(uri).getPid("/own_master")
                 if code == 1 and master.pid in (pid, _parent_pid(pid)):
                     return master, uri
             except (OSError, xmlrpc.client.Error):
@@ -79,6 +98,35 @@ def own_master(env, prefix=(), log=None, attempts=10, timeout=20.0):
 
 # [s, sim] the old timeline must have run this long before a /sim/reset (see restart()).
 OLD_TIMELINE_MIN = 2.0
+
+
+class Timeline:
+    """What one topic published on the current timeline, each message as convert(msg) = (t [s], ...): a stamp
+    earlier than the last one (/sim/reset) starts a new timeline. Unbounded queue: a trial's figures need every
+    message."""
+
+    def __init__(self, topic, msg_type, convert):
+        self._lock = threading.Lock()
+        self._samples = []
+        self._convert = convert
+        self._sub = rospy.Subscriber(topic, msg_type, self._on_msg, queue_size=None, tcp_nodelay=True)
+
+    def _on_msg(self, msg):
+        sample = self._convert(msg)
+        with self._lock:
+            if self._samples and sample[0] < self._samples[-1][0]:
+                self._samples = []
+            self._samples.append(sample)
+
+    def last_stamp(self):
+        """t [s] of the newest sample (-1 before the first)."""
+        with self._lock:
+            return self._samples[-1][0] if self._samples else -1.0
+
+    def between(self, t0, t1):
+        """The samples with t0 <= t <= t1, in order."""
+        with self._lock:
+            return [x for x in self._samples if t0 <= x[0] <= t1]
 
 
 class TrialError(RuntimeError):
@@ -109,6 +157,7 @@ class TrialDriver:
         rospy.Subscriber("gait/state", GaitState, self._on_state, queue_size=10)
         self.fallbacks = {}  # "<status name>: <key>" -> count, from /diagnostics
         self.fallback_stamps = {}  # the same -> sim time [s] of its last report
+        self.expected_fallbacks = set()  # the counters reported before the last restart()
         rospy.Subscriber("diagnostics", DiagnosticArray, self._on_diag, queue_size=100)
 
     def _on_clock(self, msg):
@@ -118,6 +167,8 @@ class TrialDriver:
         self.state = msg
 
     def _on_diag(self, msg):
+        if self.clock_ns is not None and msg.header.stamp.to_nsec() > self.clock_ns + int(1e9):
+            return  # a report of the timeline before a /sim/reset, delivered after it
         for status in msg.status:
             for kv in status.values:
                 if kv.key in FALLBACKS:
@@ -131,8 +182,11 @@ class TrialDriver:
 
     def fallbacks_at(self, t, what):
         """The fallback counters {name: int}, once every one was reported at or after sim time t [s] (waits)."""
-        self._wait(lambda: self.fallback_stamps and all(s >= t for s in list(self.fallback_stamps.values())),
-                   "diagnostics of every fallback counter at t >= %.1f s (%s)" % (t, what))
+        def reported():
+            stamps = dict(self.fallback_stamps)
+            return stamps and all(stamps.get(n, -1.0) >= t for n in set(stamps) | self.expected_fallbacks)
+
+        self._wait(reported, "diagnostics of every fallback counter at t >= %.1f s (%s)" % (t, what))
         return {k: int(float(v)) for k, v in list(self.fallbacks.items())}
 
     def now(self):
@@ -199,25 +253,41 @@ class TrialDriver:
             raise TrialError("sim/pause %s refused: %s" % (pause, reply.message))
 
     def restart(self, settle=0.1, while_held=None, run_on=True):
-        """The new timeline, held at t = 0: once the old one has run OLD_TIMELINE_MIN s, sim/pause, while_held() (e.g. start a recorder: it then gets the whole
-        new timeline), /sim/reset (sim, attitude filter and gait start over at t = 0; the held sim publishes its
-        t = 0 state and holds after the gait's answer), and waits until the gait has answered t = 0: it has
-        restarted (dropping the old timeline's scheduled commands), so commands sent from now on belong to the new
-        timeline. run_on: run on and wait until sim time `settle` [s]. Holding changes nothing in the run
-        (quadruped_sim README, sim/pause)."""
+        """The new timeline, held at t = 0. Once the old one has run OLD_TIMELINE_MIN s: sim/pause, while_held()
+        (e.g. start a recorder: it then gets the whole new timeline), /sim/reset (sim, attitude filter and gait
+        start over at t = 0; the held sim publishes its t = 0 state and holds after the gait's answer), and waits
+        until the gait has answered t = 0: it has restarted (dropping the old timeline's scheduled commands), so
+        commands sent from now on belong to the new timeline. run_on: run on and wait until sim time `settle` [s].
+        Holding changes nothing in the run (quadruped_sim README, sim/pause). If a step fails, the sim runs on."""
         self.reset.wait_for_service(timeout=self.wall_timeout)
         # Every node must see the jump back as one: the force follower takes a stamp less than its clock_jump_back
         # (1 s) before the last one for a late sample, not for a new timeline.
         self.wait_until(OLD_TIMELINE_MIN)
         self.hold(True)
-        if while_held is not None:
-            while_held()
-        self.reset = self._call(self.reset, "sim/reset", Empty)[0]
-        self._wait(lambda: self.clock_ns == 0 and self.state is not None and self.state.header.stamp.to_nsec() == 0,
-                   "/clock and /gait/state at t = 0 after /sim/reset")
+        try:
+            if while_held is not None:
+                while_held()
+            self.reset = self._call(self.reset, "sim/reset", Empty)[0]
+            self._wait(lambda: self.clock_ns == 0 and self.state is not None
+                       and self.state.header.stamp.to_nsec() == 0, "/clock and /gait/state at t = 0 after /sim/reset")
+            # The fallback counters as reported on the new timeline from now on (fallbacks_at waits for each one
+            # seen before).
+            self.expected_fallbacks = set(self.fallbacks)
+            self.fallbacks.clear()
+            self.fallback_stamps.clear()
+        except BaseException:
+            self._release()
+            raise
         if run_on:
             self.hold(False)
             self._wait(lambda: self.clock_ns >= int(settle * 1e9), "/clock to reach %.2f s after the reset" % settle)
+
+    def _release(self):
+        """Run on after a failed step; a failure to do so must not hide the first one."""
+        try:
+            self.hold(False)
+        except Exception as e:  # noqa: BLE001 -- the caller re-raises the first error
+            rospy.logwarn("trial: could not release the simulator's hold: %s", e)
 
     def start_trial(self, steps, start, while_held=None):
         """restart() held at t = 0, send_profile(steps, start) while held (so no command can come after its cycle,
@@ -225,9 +295,12 @@ class TrialDriver:
         self._wait_for_schedule()
         self.restart(while_held=while_held, run_on=False)
         try:
-            return self.send_profile(steps, start)
-        finally:
-            self.hold(False)
+            end = self.send_profile(steps, start)
+        except BaseException:
+            self._release()
+            raise
+        self.hold(False)
+        return end
 
     def wait_until(self, t):
         """Blocks until /clock >= t [s] (sim time)."""

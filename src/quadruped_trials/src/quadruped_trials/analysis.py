@@ -113,6 +113,7 @@ def compute(data, params, window=None, settle=1.0):
     period = _period(data, params)
     r.period = period
     cmd = data.get("cmd")
+    csrc = data.get("sources", {}).get("cmd", bagdata.TOPICS["cmd"])  # the topic (or event) the command came from
 
     # --- speed against command
     pose_key = "truth" if "truth" in data else ("odom" if "odom" in data else None)
@@ -141,19 +142,19 @@ def compute(data, params, window=None, settle=1.0):
             else:
                 tw = p["t"][sel]
                 cvx = metrics.hold(cmd["t"], cmd["vx"], tw)
-                r.put("mean_cmd_vx", metrics.time_mean(tw, cvx), "/cmd_vel")
-                r.put("mean_cmd_vy", metrics.time_mean(tw, metrics.hold(cmd["t"], cmd["vy"], tw)), "/cmd_vel")
-                r.put("mean_cmd_wz", metrics.time_mean(tw, metrics.hold(cmd["t"], cmd["wz"], tw)), "/cmd_vel")
+                r.put("mean_cmd_vx", metrics.time_mean(tw, cvx), csrc)
+                r.put("mean_cmd_vy", metrics.time_mean(tw, metrics.hold(cmd["t"], cmd["vy"], tw)), csrc)
+                r.put("mean_cmd_wz", metrics.time_mean(tw, metrics.hold(cmd["t"], cmd["wz"], tw)), csrc)
                 mc = r.metrics["mean_cmd_vx"]
-                r.put("speed_error", bv["forward"] - mc, src + ", /cmd_vel")
+                r.put("speed_error", bv["forward"] - mc, src + ", " + csrc)
                 if abs(mc) > 1e-3:
-                    r.put("speed_error_rel", (bv["forward"] - mc) / abs(mc), src + ", /cmd_vel")
+                    r.put("speed_error_rel", (bv["forward"] - mc) / abs(mc), src + ", " + csrc)
                 else:
                     r.missing(["speed_error_rel"], "mean commanded forward speed is zero")
                 inside = metrics.select(ts, t0, t1)
                 if np.sum(inside) > 1:
                     err = vs[inside] - metrics.hold(cmd["t"], cmd["vx"], ts[inside])
-                    r.put("speed_tracking_rms", metrics.rms(err), src + " (smoothed over one period), /cmd_vel")
+                    r.put("speed_tracking_rms", metrics.rms(err), src + " (smoothed over one period), " + csrc)
                 else:
                     r.missing(["speed_tracking_rms"], "window shorter than one gait period")
                 wz_t, wz_v = cmd["t"], cmd["wz"]

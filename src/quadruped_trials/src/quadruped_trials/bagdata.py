@@ -137,21 +137,37 @@ def read_trial(path):
         except (AttributeError, TypeError, ValueError, IndexError) as e:
             warnings.append("%s (%s) not understood: %s: %s" % (TOPICS[key], topics.get(TOPICS[key], {}).get("type"),
                                                                type(e).__name__, e))
-    # A lockstep trial commands the gait with stamped commands (the trial driver's profile, or the command mux in
-    # stamped mode): then they are the command, timed by the cycle they take effect at, not by their receipt.
+    # A lockstep trial commands the gait with stamped commands (the command mux in stamped mode, or a profile on
+    # cmd_vel_stamped): when present they are the command, timed by the cycle they take effect at, not by when the
+    # recorder received the plain Twist.
     for plain, stamped in (("cmd", "cmd_stamped"), ("assist_cmd", "assist_cmd_stamped")):
-        if plain not in data and stamped in data:
+        if stamped in data:
             c = data[stamped]
             order = np.argsort(c["t"], kind="stable")  # a profile may be sent ahead, in any order
             data[plain] = {k: v[order] for k, v in c.items()}
             data.setdefault("notes", []).append("%s taken from %s" % (TOPICS[plain], TOPICS[stamped]))
-    # Commands scheduled through gait/schedule_commands (quadruped_gait.trial) travel on no topic: then the
-    # command is the one each cycle ran with, /gait/state's cmd_vel (after the gait's limits).
-    if "cmd" not in data and "gait_state" in data:
-        g = data["gait_state"]
-        data["cmd"] = {"t": g["t"], "vx": g["cmd_vx"], "vy": g["cmd_vy"], "wz": g["cmd_wz"]}
-        data.setdefault("notes", []).append("%s taken from %s cmd_vel (after the gait's limits)" % (
-            TOPICS["cmd"], TOPICS["gait_state"]))
+            data.setdefault("sources", {})[plain] = TOPICS[stamped]
+    # A profile scheduled through gait/schedule_commands travels on no topic: the trial driver's 'profile' event
+    # gives it (start [s], steps [[duration, vx, vy, wz], ...], then zero), else /gait/state's cmd_vel (the command
+    # each cycle ran with, after the gait's limits).
+    if "cmd" not in data:
+        profile = next((e["data"] for e in reversed(data.get("event", [])) if isinstance(e["data"], dict)
+                        and e["data"].get("event") == "profile"), None)
+        if profile is not None:
+            t, rows = float(profile["start"]), []
+            for duration, vx, vy, wz in profile["steps"]:
+                rows.append((t, vx, vy, wz))
+                t += float(duration)
+            rows.append((t, 0.0, 0.0, 0.0))
+            a = np.array(rows, dtype=float)
+            data["cmd"] = {"t": a[:, 0], "vx": a[:, 1], "vy": a[:, 2], "wz": a[:, 3]}
+            data.setdefault("sources", {})["cmd"] = TOPICS["event"] + " (profile)"
+        elif "gait_state" in data:
+            g = data["gait_state"]
+            data["cmd"] = {"t": g["t"], "vx": g["cmd_vx"], "vy": g["cmd_vy"], "wz": g["cmd_wz"]}
+            data.setdefault("sources", {})["cmd"] = TOPICS["gait_state"] + " cmd_vel"
+        if "cmd" in data:
+            data.setdefault("notes", []).append("%s taken from %s" % (TOPICS["cmd"], data["sources"]["cmd"]))
     return data
 
 

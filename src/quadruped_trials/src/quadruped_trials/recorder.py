@@ -12,6 +12,8 @@ import subprocess
 import time
 import xmlrpc.client
 
+from quadruped_gait.trial import xmlrpc_proxy
+
 CALLER = "/trial_driver_graph"
 
 
@@ -23,10 +25,11 @@ def unconnected(master_uri, node=None, required=()):
     """[(topic, publisher, subscriber)] of the links not connected yet: of every topic `node` subscribes (None:
     every subscriber of every topic). Topics of `required` that have no publisher yet, or that `node` does not
     subscribe yet, count as (topic, None, node)."""
-    master = xmlrpc.client.ServerProxy(master_uri)
-    code, msg, (pubs, subs, _) = master.getSystemState(CALLER)
+    master = xmlrpc_proxy(master_uri)
+    code, msg, state = master.getSystemState(CALLER)
     if code != 1:
         raise RecorderError("master getSystemState: %s" % msg)
+    pubs, subs, _ = state
     publishers = dict(pubs)
     subscribers = {topic: [n for n in nodes if node is None or n == node] for topic, nodes in subs}
     missing = [(t, None, node) for t in required
@@ -56,7 +59,10 @@ def wait_connected(master_uri, timeout, node=None, required=(), alive=lambda: Tr
     while time.monotonic() < end:
         if not alive():
             raise RecorderError("stopped while waiting for connections")
-        missing = unconnected(master_uri, node, required)
+        try:
+            missing = unconnected(master_uri, node, required)
+        except (OSError, xmlrpc.client.Error) as e:
+            raise RecorderError("master %s: %s" % (master_uri, e))
         if not missing:
             return
         time.sleep(0.05)
@@ -69,11 +75,12 @@ def _outbound(master, pub):
     if code != 1:
         return set()
     try:
-        code, _, info = xmlrpc.client.ServerProxy(uri).getBusInfo(CALLER)
+        code, _, info = xmlrpc_proxy(uri).getBusInfo(CALLER)
     except (OSError, xmlrpc.client.Error):
         return set()
-    # [connection id, destination caller id, direction, transport, topic, connected, info]
-    return {(c[4], c[1]) for c in info if code == 1 and len(c) >= 6 and c[2] == "o" and c[5]}
+    # [connection id, destination caller id, direction, transport, topic, connected, info] in roscpp and rospy
+    # (both name the subscriber's caller id; "connected" is always true: a link exists once its header is in).
+    return {(c[4], c[1]) for c in info if code == 1 and len(c) >= 5 and c[2] == "o"}
 
 
 class Recorder:

@@ -102,8 +102,8 @@ class Soak:
             g = soak.memory_growth(samples, warmup)
             if g:
                 rospy.loginfo("soak: %s: %.1f MB after the warm-up, %.1f MB at the end", name, g[0] / 1e6, g[1] / 1e6)
-        rospy.loginfo("soak: %.0f s of sim time (%d segments, seed %d) in %.0f s wall: %s", duration, len(profile), seed,
-                      report["wall_time"], "; ".join(report["problems"]) or "passed")
+        rospy.loginfo("soak: %.0f s of sim time (%d segments, seed %d) in %.0f s wall: %s", duration, len(profile),
+                      seed, report["wall_time"], "; ".join(report["problems"]) or "passed")
         path = rospy.get_param("~report", "")
         if path:
             with open(path, "w") as f:

@@ -6,10 +6,11 @@ import os
 import signal
 import subprocess
 import time
+import xmlrpc.client
 
 import yaml
 
-from quadruped_gait.trial import own_master
+from quadruped_gait.trial import own_master, xmlrpc_proxy
 
 from . import metadata
 
@@ -43,9 +44,56 @@ def trial_key(params, revision):
     return hashlib.sha1(blob.encode()).hexdigest()[:16]
 
 
-def _kill_group(proc, grace=10.0):
-    """SIGINT the trial's process group (roslaunch shuts its nodes down and closes the bag), then SIGTERM,
-    then SIGKILL whatever is left."""
+def _node_pids(master_uri):
+    """{node: pid} of every node on the master (best effort: a node that does not answer is left out)."""
+    pids = {}
+    try:
+        master = xmlrpc_proxy(master_uri)
+        code, _, state = master.getSystemState("/run_trial")
+        names = {n for group in state for _, nodes in group for n in nodes} if code == 1 else set()
+        for name in sorted(names):
+            code, _, uri = master.lookupNode("/run_trial", name)
+            if code == 1:
+                try:
+                    code, _, pid = xmlrpc_proxy(uri).getPid("/run_trial")
+                    if code == 1:
+                        pids[name] = pid
+                except (OSError, xmlrpc.client.Error):
+                    continue
+    except (OSError, xmlrpc.client.Error):
+        pass
+    return pids
+
+
+def _stop_stragglers(pids, grace=10.0):
+    """SIGINT, then SIGKILL, the process groups of nodes still alive after their roslaunch is gone (roslaunch
+    puts each node in its own session; killed mid-shutdown, it leaves them behind)."""
+    groups = set()
+    for pid in pids.values():
+        try:
+            groups.add(os.getpgid(pid))
+        except ProcessLookupError:
+            continue
+    for sig, wait in ((signal.SIGINT, grace), (signal.SIGKILL, 0.0)):
+        for g in list(groups):
+            try:
+                os.killpg(g, sig)
+            except ProcessLookupError:
+                groups.discard(g)
+        end = time.monotonic() + wait
+        while groups and time.monotonic() < end:
+            time.sleep(0.1)
+            for g in list(groups):
+                try:
+                    os.killpg(g, 0)
+                except ProcessLookupError:
+                    groups.discard(g)
+
+
+def _kill_group(proc, grace=30.0):
+    """SIGINT the trial's process group (roslaunch shuts its nodes down and closes the bag; it gives each node 15 s
+    to SIGINT and 2 s to SIGTERM, the trial driver then stops its recorder), then SIGTERM, then SIGKILL whatever
+    is left."""
     for sig, wait in ((signal.SIGINT, grace), (signal.SIGTERM, 5.0), (signal.SIGKILL, 5.0)):
         try:
             os.killpg(proc.pid, sig)
@@ -99,6 +147,9 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
         # A master of its own: `roslaunch -p PORT` would join another trial's master that took the port first.
         master, env["ROS_MASTER_URI"] = own_master(env, log=log)
         row["master"] = env["ROS_MASTER_URI"]
+        # roslaunch starts rosout (/rosout_agg, the rosout log) only with a master of its own.
+        rosout = subprocess.Popen(["rosrun", "rosout", "rosout"], stdout=log, stderr=subprocess.STDOUT, env=env,
+                                  cwd=out_dir, start_new_session=True)
         try:
             # The trial driver starts the recorder itself, with the simulator held, before the reset that begins
             # the trial (scripts/trial_driver): the bag holds the trial from its t = 0 state.
@@ -109,15 +160,20 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
                 status = "ok" if rc == 0 else "failed"
             except subprocess.TimeoutExpired:
                 rc, status = None, "timeout"
+            nodes = _node_pids(env["ROS_MASTER_URI"]) if status == "timeout" else {}
             _kill_group(proc)
+            _stop_stragglers(nodes)
         finally:
-            _kill_group(master)
+            _kill_group(rosout, grace=5.0)
+            _kill_group(master, grace=5.0)
     row.update({"status": status, "returncode": rc, "wall_time": time.monotonic() - start})
     live = None
     if os.path.exists(result_file):
         with open(result_file) as f:
             live = json.load(f)
     row["live"] = live
+    if live and live.get("warning"):
+        row["warning"] = live["warning"]
     if status == "ok" and (live is None or live.get("status") != "ok"):
         row["status"] = "failed"
         row["error"] = (live or {}).get("error", "the trial driver wrote no result")
@@ -136,8 +192,9 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
             gaps = a["metrics"].get("recorder_gaps") or 0
             if gaps:
                 # The trial is the same; the bag is not complete (rosbag record starved past its topic queues).
-                row["warning"] = ("the bag lost messages (%d recorder gaps): its metrics may differ from another run "
-                                  "of the same trial; live.json is complete" % gaps)
+                warning = ("the bag lost messages (%d recorder gaps): its metrics may differ from another run of the "
+                           "same trial; live.json is complete" % gaps)
+                row["warning"] = "; ".join(w for w in (row.get("warning"), warning) if w)
         except BagError as e:
             row["status"] = "failed"
             row["error"] = "analysis: %s" % e
