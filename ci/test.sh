@@ -21,15 +21,30 @@ ws_source
 
 # Old results would be counted again: start from none.
 find build -path '*/test_results/*' \( -name '*.xml' -o -name '*.txt' \) -delete 2>/dev/null || true
-# Test binaries build in parallel. The tests run one at a time within a package (make -j1) and two
-# packages at a time (-p 2): the simulator trials are reproducible whatever the load (every input is part of
-# the lockstep: quadruped_gait README "Identical runs"), and the node tests assert behaviour, never timing.
-# catkin keeps the dependency order, so quadruped_bringup's trials run after the packages they use.
+# Test binaries build in parallel. The tests run one at a time within a package (make -j1) and two packages at
+# a time: the simulator trials are reproducible whatever the load (every input is part of the lockstep:
+# quadruped_gait README "Identical runs"), and the node tests assert behaviour, never timing. Not through
+# `catkin build -p 2 run_tests`: it keeps the dependency order, so quadruped_trials' tests waited for
+# quadruped_bringup's (8 min) with one core idle; tests need only the built workspace. Each job is what catkin
+# runs for run_tests (make in the package's build space, in its environment), the longest first.
 packages=$(catkin list --unformatted --quiet)
 catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD_JOBS:-$(nproc)}" \
   --catkin-make-args tests -- $packages
-catkin build --no-status --no-notify --no-deps --continue-on-failure -j 1 -p 2 \
-  --catkin-make-args run_tests -- $packages
+run_package_tests()  # package: its run_tests target; prints one line (exit status, wall time), the log on failure
+{
+  local pkg="$1" start rc
+  start=$(date +%s)
+  (cd "$WS/build/$pkg" && catkin build --get-env "$pkg" | catkin env -si make -j1 run_tests) \
+    > "$WS/build/run_tests_$pkg.log" 2>&1
+  rc=$?
+  echo "run_tests $pkg: exit $rc, $(($(date +%s) - start)) s"
+  [ "$rc" -eq 0 ] || tail -60 "$WS/build/run_tests_$pkg.log"
+  return "$rc"
+}
+export -f run_package_tests
+longest_first="quadruped_bringup quadruped_trials"
+ordered="$longest_first $(printf '%s\n' $packages | grep -vxF -e quadruped_bringup -e quadruped_trials | tr '\n' ' ')"
+printf '%s\n' $ordered | xargs -P 2 -I{} bash -c 'run_package_tests "$1"' _ {}
 run_status=$?  # non-zero when a test target failed to build or a test binary crashed before writing results
 
 echo

@@ -161,7 +161,8 @@ class ForceFollowerNodeTest(unittest.TestCase):
         s = self.samples(10.0, 80)
         self.assertGreater(self.last_for(s).twist.linear.x, 0.1)
 
-        # A gait period change retunes the sway filter to 2/T; diagnostics report it with the mode and latch.
+        # A gait period change retunes the sway filter to 2/T (with ~follow_gait_period; the lockstep overrides turn
+        # it off, and the filter keeps gait_period's 2/0.5 s); diagnostics report it with the mode and latch.
         gait.period = 0.4
         self.gait_pub.publish(gait)
         time.sleep(0.3)
@@ -176,7 +177,8 @@ class ForceFollowerNodeTest(unittest.TestCase):
         self.assertEqual(keys.get("mode"), "admittance")
         self.assertIn("latched", keys)
         self.assertIn("force age [s]", keys)
-        self.assertAlmostEqual(float(keys["sway filter frequency [Hz]"]), 5.0, places=6)
+        follows = rospy.get_param("/force_follower/follow_gait_period")
+        self.assertAlmostEqual(float(keys["sway filter frequency [Hz]"]), 5.0 if follows else 4.0, places=6)
 
 
 if __name__ == "__main__":

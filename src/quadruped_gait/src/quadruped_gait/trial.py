@@ -129,6 +129,27 @@ class Timeline:
             return [x for x in self._samples if t0 <= x[0] <= t1]
 
 
+class Service:
+    """A persistent service connection (after a /sim/reset the sim runs on at once; a new connection per call costs
+    time then) that reconnects once if it broke (the node restarted)."""
+
+    def __init__(self, name, srv_type):
+        self.name, self.srv_type = name, srv_type
+        self.proxy = rospy.ServiceProxy(name, srv_type, persistent=True)
+
+    def wait_for_service(self, timeout):
+        self.proxy.wait_for_service(timeout=timeout)
+
+    def __call__(self, **request):
+        try:
+            return self.proxy(**request)
+        except rospy.ServiceException:
+            self.proxy.close()
+            self.proxy = rospy.ServiceProxy(self.name, self.srv_type, persistent=True)
+            self.proxy.wait_for_service(timeout=10.0)
+            return self.proxy(**request)
+
+
 class TrialError(RuntimeError):
     pass
 
@@ -149,10 +170,9 @@ class TrialDriver:
         self.wall_timeout = wall_timeout
         self.clock_ns = None  # last /clock [ns]
         self.state = None     # last /gait/state
-        # Persistent: after a /sim/reset the sim runs on at once; a new connection per call costs time then.
-        self.schedule = rospy.ServiceProxy("gait/schedule_commands", ScheduleCommands, persistent=True)
-        self.reset = rospy.ServiceProxy("sim/reset", Empty, persistent=True)
-        self.pause = rospy.ServiceProxy("sim/pause", SetBool, persistent=True)
+        self.schedule = Service("gait/schedule_commands", ScheduleCommands)
+        self.reset = Service("sim/reset", Empty)
+        self.pause = Service("sim/pause", SetBool)
         rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=10, tcp_nodelay=True)
         rospy.Subscriber("gait/state", GaitState, self._on_state, queue_size=10)
         self.fallbacks = {}  # "<status name>: <key>" -> count, from /diagnostics
@@ -227,18 +247,6 @@ class TrialDriver:
         self._wait(lambda: self.state is not None and (mode is None or self.state.mode == mode),
                    "/gait/state mode '%s'" % (mode or "any"))
 
-    @staticmethod
-    def _call(proxy, name, srv_type, **request):
-        """Calls a persistent proxy; if its connection broke (the node restarted), once more on a new one.
-        Returns (the proxy in use, the reply)."""
-        try:
-            return proxy, proxy(**request)
-        except rospy.ServiceException:
-            proxy.close()
-            proxy = rospy.ServiceProxy(name, srv_type, persistent=True)
-            proxy.wait_for_service(timeout=10.0)
-            return proxy, proxy(**request)
-
     def _wait_for_schedule(self):
         try:
             self.schedule.wait_for_service(timeout=self.wall_timeout)
@@ -248,7 +256,7 @@ class TrialDriver:
     def hold(self, pause):
         """sim/pause: hold the simulator after the answer of the state in progress (True), or run on (False)."""
         self.pause.wait_for_service(timeout=self.wall_timeout)
-        self.pause, reply = self._call(self.pause, "sim/pause", SetBool, data=pause)
+        reply = self.pause(data=pause)
         if not reply.success:
             raise TrialError("sim/pause %s refused: %s" % (pause, reply.message))
 
@@ -267,7 +275,7 @@ class TrialDriver:
         try:
             if while_held is not None:
                 while_held()
-            self.reset = self._call(self.reset, "sim/reset", Empty)[0]
+            self.reset()
             self._wait(lambda: self.clock_ns == 0 and self.state is not None
                        and self.state.header.stamp.to_nsec() == 0, "/clock and /gait/state at t = 0 after /sim/reset")
             # The fallback counters as reported on the new timeline from now on (fallbacks_at waits for each one
@@ -343,7 +351,7 @@ class TrialDriver:
         if self.now() is None or self.now() > start - lead:
             raise TooLate("sim time %s s is not %.2f s before the profile start %.3f s" % (self.now(), lead, start))
         try:
-            self.schedule, reply = self._call(self.schedule, "gait/schedule_commands", ScheduleCommands, commands=msgs)
+            reply = self.schedule(commands=msgs)
         except rospy.ServiceException as e:
             raise TrialError("gait/schedule_commands failed: %s" % e)
         if reply.rejected or reply.dropped:
