@@ -43,14 +43,22 @@ class SimLaunchDemoTest(unittest.TestCase):
         self.assertGreaterEqual(self.last_truth.header.stamp.to_sec(), t, "sim did not reach %.1f s" % t)
         return self.last_truth
 
+    def moved(self):
+        p = self.last_truth.pose.pose.position if self.last_truth is not None else None
+        return math.hypot(p.x, p.y) if p is not None else 0.0
+
     def test_demo_walks_and_imu_is_the_truth(self):
-        # demo_walk's script lasts 28 s of sim time (at full speed, before this node may even subscribe): then
-        # the robot stands away from where it started (0.9 m forward, a left turn, sideways, back, a right turn end
-        # about 0.2 m from the start; without the demo it stays within a few mm).
-        end = self.wait_sim(35.0)
-        moved = math.hypot(end.pose.pose.position.x, end.pose.pose.position.y)
-        self.assertGreater(moved, 0.1, "the demo moved the robot only %.3f m" % moved)
+        # demo_walk's script lasts 28 s of sim time from when demo_walk has the stack (on a loaded machine the
+        # uncapped sim may be 30 s on by then): the robot walks away from where it started (0.9 m forward, a left
+        # turn, sideways, back, a right turn end about 0.2 m from the start; without the demo it stays within a
+        # few mm), then stands.
+        end = time.time() + 300.0  # bounds a hung launch only
+        while time.time() < end and self.moved() <= 0.1:
+            time.sleep(0.05)
+        self.assertGreater(self.moved(), 0.1, "the demo moved the robot only %.3f m" % self.moved())
+        end = self.wait_sim(self.last_truth.header.stamp.to_sec() + 30.0)  # the script is over
         self.assertGreater(end.pose.pose.position.z, 0.1, "the robot is not standing after the demo")
+        self.assertGreater(self.moved(), 0.1, "the robot is back where it started (%.3f m)" % self.moved())
         with self.lock:
             pairs = [(m, self.truth.get(m.header.stamp.to_nsec())) for m in self.imu]
         pairs = [(m, t) for m, t in pairs if t is not None]

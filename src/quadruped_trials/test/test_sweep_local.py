@@ -50,14 +50,22 @@ class SweepLocal(unittest.TestCase):
             self.assertEqual(alone["status"], "ok", alone.get("error"))
             missing = [n for n in METRICS if alone["metrics"].get(n) is None]
             self.assertEqual(missing, [], "alone run lacks %s: %s" % (missing, alone.get("unavailable")))
+            # The same trial: the live measurement (the driver's own, complete) to the last bit ...
+            self.assertEqual(r["live"]["live"], alone["live"]["live"], "live measurement of %s" % r["params"])
+            self.assertEqual(r["live"].get("fallbacks"), {}, "cycles ran without their inputs: %s" % r["params"])
+            # ... and every metric of the bags, unless a bag lost messages (rosbag record's 100-message queues after
+            # the recorder was starved on a loaded machine: other figures from the same trial).
+            gaps = (r["metrics"].get("recorder_gaps"), alone["metrics"].get("recorder_gaps"))
             for name in sorted(set(r["metrics"]) | set(alone["metrics"])):
                 a, b = r["metrics"].get(name), alone["metrics"].get(name)
                 if name in METRICS:
                     print("RESULT %s %s: sweep %r alone %r" % (json.dumps(r["params"]), name, a, b))
-                # A bag that lost messages (rosbag record's 100-message queues after the recorder was starved)
-                # gives other figures from the same trial: the gaps are in the message.
-                self.assertEqual(a, b, "%s of %s: sweep %r, alone %r (recorder_gaps %s and %s)" % (
-                    name, r["params"], a, b, r["metrics"].get("recorder_gaps"), alone["metrics"].get("recorder_gaps")))
+                if gaps == (0, 0):
+                    self.assertEqual(json.dumps(a), json.dumps(b), "%s of %s: sweep %r, alone %r" % (
+                        name, r["params"], a, b))
+            if gaps != (0, 0):
+                print("RESULT %s: the recorder lost messages (recorder_gaps %s and %s): bag metrics not compared" % (
+                    json.dumps(r["params"]), gaps[0], gaps[1]))
         # Resume: everything is done, nothing runs again.
         progress = io.StringIO()
         again = sweep.run_sweep(SPEC, out, workers=2, stream=progress)

@@ -63,10 +63,13 @@ def trial_window(data, window=None, settle=1.0):
     return float(b["start"] or 0.0), float(b["end"] or 0.0), "whole bag"
 
 
-def _period(data, params):
+def _period(data, params, t0=-np.inf, t1=np.inf):
+    """The gait period of the window [t0, t1]: the median of /gait/state's there (with speed tracking it moves with
+    the speed; over the whole bag, what the simulator ran on after the window would count too)."""
     gs = data.get("gait_state")
     if gs is not None and len(gs["period"]):
-        return float(np.median(gs["period"]))
+        inside = (gs["t"] >= t0) & (gs["t"] <= t1)
+        return float(np.median(gs["period"][inside] if np.any(inside) else gs["period"]))
     try:
         return float(params["gait_node"]["period"])
     except (KeyError, TypeError, ValueError):
@@ -110,7 +113,7 @@ def compute(data, params, window=None, settle=1.0):
     r = Result()
     t0, t1, wsrc = trial_window(data, window, settle)
     r.window = {"t0": t0, "t1": t1, "source": wsrc}
-    period = _period(data, params)
+    period = _period(data, params, t0, t1)
     r.period = period
     cmd = data.get("cmd")
     csrc = data.get("sources", {}).get("cmd", bagdata.TOPICS["cmd"])  # the topic (or event) the command came from
@@ -151,9 +154,11 @@ def compute(data, params, window=None, settle=1.0):
                     r.put("speed_error_rel", (bv["forward"] - mc) / abs(mc), src + ", " + csrc)
                 else:
                     r.missing(["speed_error_rel"], "mean commanded forward speed is zero")
-                inside = metrics.select(ts, t0, t1)
-                if np.sum(inside) > 1:
-                    err = vs[inside] - metrics.hold(cmd["t"], cmd["vx"], ts[inside])
+                # From the window's samples only: what the bag holds after it (the simulator runs on until the
+                # recorder stops) must not change the figure.
+                tsw, vsw = metrics.smoothed_forward_speed(p["t"][sel], p["x"][sel], p["y"][sel], p["yaw"][sel], period)
+                if len(tsw) > 1:
+                    err = vsw - metrics.hold(cmd["t"], cmd["vx"], tsw)
                     r.put("speed_tracking_rms", metrics.rms(err), src + " (smoothed over one period), " + csrc)
                 else:
                     r.missing(["speed_tracking_rms"], "window shorter than one gait period")

@@ -108,7 +108,7 @@ def make_plots(data, params, r, out_dir, leg, foot_series):
         axs[1].set_aspect("equal", adjustable="datalim")
         axs[1].legend(fontsize=8)
         fig.suptitle("Leg %s: foot target and measured foot in base_link (Fig. 6)" % leg)
-        err = np.linalg.norm(target - meas, axis=1)
+        err = np.linalg.norm(target[sel] - meas[sel], axis=1)  # the window's (the bag runs on after it)
         r.metrics["foot_tracking_rms_%s" % leg] = metrics.rms(err[np.isfinite(err)])
         _save(fig, out_dir, "foot_%s.png" % leg, files)
     # Gait phase diagram.
