@@ -205,15 +205,19 @@ class AnalyzeSynthetic(unittest.TestCase):
         self.assertIn("/loadcell/force", r["topics_missing"])
         self.assertIn("not available", so)
 
+    def analyzed(self, bag, name):
+        """analyze_trial BAG --out DIR/name: exit 0, and metrics.json."""
+        out = os.path.join(self.dir, name)
+        rc, so, se = analyze(bag, out)
+        self.assertEqual(rc, 0, se)
+        with open(os.path.join(out, "metrics.json")) as f:
+            return json.load(f)
+
     def test_stamped_commands(self):
         # A lockstep trial has only /cmd_vel_stamped (the trial driver's profile or the mux in stamped mode).
         bag = os.path.join(self.dir, "stamped.bag")
         write_bag(bag, duration=4.0, topics={"/joint_states", "/sim/ground_truth", "/cmd_vel_stamped"})
-        out = os.path.join(self.dir, "stamped")
-        rc, so, se = analyze(bag, out)
-        self.assertEqual(rc, 0, se)
-        with open(os.path.join(out, "metrics.json")) as f:
-            r = json.load(f)
+        r = self.analyzed(bag, "stamped")
         self.assertAlmostEqual(r["metrics"]["mean_cmd_vx"], SPEED, places=6)
         self.assertIsNotNone(r["metrics"]["speed_error"])
         self.assertIn("/cmd_vel taken from /cmd_vel_stamped", r["notes"])
@@ -228,11 +232,7 @@ class AnalyzeSynthetic(unittest.TestCase):
             for t, event in ((100.0, {"event": "profile", "start": 101.0, "steps": [[3.0, SPEED, 0.0, 0.0]]}),
                              (104.0, {"event": "measure", "t0": 102.0, "t1": 103.9})):
                 b.write("/trial/event", String(data=yaml.safe_dump(event)), rospy.Time.from_sec(t))
-        out = os.path.join(self.dir, "profile")
-        rc, so, se = analyze(bag, out)
-        self.assertEqual(rc, 0, se)
-        with open(os.path.join(out, "metrics.json")) as f:
-            r = json.load(f)
+        r = self.analyzed(bag, "profile")
         self.assertAlmostEqual(r["metrics"]["mean_cmd_vx"], SPEED, places=6)
         self.assertIn("/cmd_vel taken from /trial/event (profile)", r["notes"])
 
