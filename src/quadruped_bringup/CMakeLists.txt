@@ -50,6 +50,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_walker_planar_turn.test)
   add_rostest(test/sim_walker_steps.test)
   add_rostest(test/sim_walker_rough_slope.test)
+  add_rostest(test/sim_walker_payload_1kg_posture.test)
   # gait_node's lockstep hold on the stamped command stream (the simulator's force chain).
   add_rostest(test/gait_cmd_hold.test)
   # robot.launch emulate:=true: the real drivers against sim_node's emulated bus and load cell.
