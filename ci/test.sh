@@ -33,6 +33,7 @@ catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD
 run_package_tests()  # package: its run_tests target; prints one line (exit status, wall time), the log on failure
 {
   local pkg="$1" start rc
+  set -o pipefail  # (bash -c does not inherit it) a failed `catkin build --get-env` fails the job
   start=$(date +%s)
   (cd "$WS/build/$pkg" && catkin build --get-env "$pkg" | catkin env -si make -j1 run_tests) \
     > "$WS/build/run_tests_$pkg.log" 2>&1
@@ -44,8 +45,11 @@ run_package_tests()  # package: its run_tests target; prints one line (exit stat
 export -f run_package_tests
 longest_first="quadruped_bringup quadruped_trials"
 ordered="$longest_first $(printf '%s\n' $packages | grep -vxF -e quadruped_bringup -e quadruped_trials | tr '\n' ' ')"
-printf '%s\n' $ordered | xargs -P 2 -I{} bash -c 'run_package_tests "$1"' _ {}
-run_status=$?  # non-zero when a test target failed to build or a test binary crashed before writing results
+printf '%s\n' $ordered | xargs -P 2 -I{} bash -c 'run_package_tests "$1"' _ {} | tee "$WS/build/run_tests.txt"
+# Packages whose run_tests target failed (a test target failed to build, or a test binary crashed before writing
+# its results): each one more failed case.
+failed_jobs=$(grep -cE '^run_tests .*: exit [1-9]' "$WS/build/run_tests.txt")
+run_status=$failed_jobs
 
 echo
 echo "===== catkin_test_results ====="
@@ -56,7 +60,7 @@ verdict=$?
 echo "$results" | grep -E 'errors|failures|^Summary' | tail -40
 [ "$lint_status" -eq 0 ] || echo "lint found problems (see above)"
 extra=0
-[ "$run_status" -eq 0 ] || { echo "run_tests failed to build or run some tests (see above)"; extra=1; }
+[ "$run_status" -eq 0 ] || { echo "run_tests failed to build or run some tests (see above)"; extra=$failed_jobs; }
 count=$(python3 ci/count_results.py --extra-failed "$extra" build)
 count_status=$?
 [ "$count_status" -eq 0 ] || [ "$verdict" -ne 0 ] || echo "no passing test case was found"

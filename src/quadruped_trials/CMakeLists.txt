@@ -7,7 +7,7 @@ catkin_package()
 
 catkin_install_python(PROGRAMS scripts/analyze_trial scripts/sweep scripts/run_trial scripts/trial_driver
                       scripts/replay_attitude scripts/soak bench/measure_spread DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY config launch specs DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch specs DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -157,12 +157,12 @@ class SimNodeTest(unittest.TestCase):
         reference = self.record_after_reset(300)
         with cls.lock:
             cls.recording = []
-        held = self.held_time(pause)
+        self.held_time(pause)
         rospy.ServiceProxy("/sim/reset", Empty)()
         self.assertTrue(wait(lambda: last_stamp() == 0.0, 20.0), "no t = 0 state after a reset while held")
-        self.assertEqual(self.held_time(pause), 0.0, "the simulation stepped while held (held at %.4f s)" % held)
+        self.assertEqual(self.held_time(pause), 0.0, "the simulation stepped while held after the reset")
         with cls.lock:
-            self.assertEqual([s for s, _ in cls.recording if s >= 0], [0], "held after a reset: only its t = 0 state")
+            self.assertEqual([s for s, _ in cls.recording], [0], "held after a reset: only its t = 0 state")
         self.assertTrue(pause(False).success)
         self.assertTrue(wait(lambda: len(cls.recording) >= 100, 120.0), "no states after resuming")
         held = self.held_time(pause)

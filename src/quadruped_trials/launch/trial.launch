@@ -24,7 +24,7 @@
     <arg name="assist" value="$(arg assist)"/>
   </include>
   <!-- After the include: these override the bringup YAML (roslaunch applies parameters in order). -->
-  <rosparam command="load" file="$(find quadruped_trials)/config/trial_lockstep.yaml"/>
+  <rosparam command="load" file="$(find quadruped_bringup)/config/trial_lockstep.yaml"/>
   <rosparam command="load" file="$(arg overrides)" if="$(eval overrides != '')"/>
 
   <node name="trial_driver" pkg="quadruped_trials" type="trial_driver" required="true" output="screen">

@@ -100,6 +100,8 @@ class RecordAnalyzeReplay(unittest.TestCase):
         self.assertEqual(row["live"]["live"], twin["live"]["live"], "%s: live measurements differ" % name)
         self.assertFalse(row["live"]["fallen"], name)
         gaps = (row["metrics"]["recorder_gaps"], twin["metrics"]["recorder_gaps"])
+        for g in gaps:
+            self.assertIsInstance(g, int, "%s: recorder_gaps not measured" % name)
         t1_ns = int(round(row["live"]["t1"] * 1e9))
         for topic in topics:
             a = bag_messages(row["bag"], topic)

@@ -56,6 +56,8 @@ class SweepLocal(unittest.TestCase):
             # ... and every metric of the bags, unless a bag lost messages (rosbag record's 100-message queues after
             # the recorder was starved on a loaded machine: other figures from the same trial).
             gaps = (r["metrics"].get("recorder_gaps"), alone["metrics"].get("recorder_gaps"))
+            for g in gaps:
+                self.assertIsInstance(g, int, "recorder_gaps not measured: %s" % r["params"])
             for name in sorted(set(r["metrics"]) | set(alone["metrics"])):
                 a, b = r["metrics"].get(name), alone["metrics"].get(name)
                 if name in METRICS:

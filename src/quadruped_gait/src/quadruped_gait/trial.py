@@ -143,7 +143,9 @@ class Service:
     def __call__(self, **request):
         try:
             return self.proxy(**request)
-        except rospy.ServiceException:
+        except rospy.ServiceException as e:
+            if "responded with an error" in str(e):
+                raise  # the handler failed: calling again would repeat it (e.g. a reset)
             self.proxy.close()
             self.proxy = rospy.ServiceProxy(self.name, self.srv_type, persistent=True)
             self.proxy.wait_for_service(timeout=10.0)
@@ -178,6 +180,7 @@ class TrialDriver:
         self.fallbacks = {}  # "<status name>: <key>" -> count, from /diagnostics
         self.fallback_stamps = {}  # the same -> sim time [s] of its last report
         self.expected_fallbacks = set()  # the counters reported before the last restart()
+        self._diag_lock = threading.Lock()
         rospy.Subscriber("diagnostics", DiagnosticArray, self._on_diag, queue_size=100)
 
     def _on_clock(self, msg):
@@ -187,17 +190,21 @@ class TrialDriver:
         self.state = msg
 
     def _on_diag(self, msg):
-        if self.clock_ns is not None and msg.header.stamp.to_nsec() > self.clock_ns + int(1e9):
-            return  # a report of the timeline before a /sim/reset, delivered after it
-        for status in msg.status:
-            for kv in status.values:
-                if kv.key in FALLBACKS:
-                    name = status.name + ": " + kv.key
-                    self.fallbacks[name] = kv.value
-                    self.fallback_stamps[name] = msg.header.stamp.to_sec()
+        with self._diag_lock:
+            # A report stamped ahead of the clock belongs to the timeline before a /sim/reset, delivered after it
+            # (a report of this timeline that overtook its /clock is dropped too: that only delays a wait).
+            if self.clock_ns is not None and msg.header.stamp.to_nsec() > self.clock_ns + int(0.05e9):
+                return
+            for status in msg.status:
+                for kv in status.values:
+                    if kv.key in FALLBACKS:
+                        name = status.name + ": " + kv.key
+                        self.fallbacks[name] = kv.value
+                        self.fallback_stamps[name] = msg.header.stamp.to_sec()
 
     def fallback_report(self):
-        """The fallback counters seen so far (since the nodes started), e.g. for a trial's RESULT line."""
+        """The fallback counters as last reported (cumulative since the nodes started; after a restart() only those
+        reported again on the new timeline), e.g. for a trial's RESULT line."""
         return ", ".join("%s %s" % kv for kv in sorted(self.fallbacks.items()))
 
     def fallbacks_at(self, t, what):
@@ -253,9 +260,10 @@ class TrialDriver:
         except rospy.ROSException as e:
             raise TrialError("gait/schedule_commands (gait_node) not offered: %s" % e)
 
-    def hold(self, pause):
-        """sim/pause: hold the simulator after the answer of the state in progress (True), or run on (False)."""
-        self.pause.wait_for_service(timeout=self.wall_timeout)
+    def hold(self, pause, timeout=None):
+        """sim/pause: hold the simulator after the answer of the state in progress (True), or run on (False).
+        timeout [s, wall]: for the service to be there (default wall_timeout)."""
+        self.pause.wait_for_service(timeout=self.wall_timeout if timeout is None else timeout)
         reply = self.pause(data=pause)
         if not reply.success:
             raise TrialError("sim/pause %s refused: %s" % (pause, reply.message))
@@ -280,9 +288,10 @@ class TrialDriver:
                        and self.state.header.stamp.to_nsec() == 0, "/clock and /gait/state at t = 0 after /sim/reset")
             # The fallback counters as reported on the new timeline from now on (fallbacks_at waits for each one
             # seen before).
-            self.expected_fallbacks = set(self.fallbacks)
-            self.fallbacks.clear()
-            self.fallback_stamps.clear()
+            with self._diag_lock:
+                self.expected_fallbacks = set(self.fallbacks)
+                self.fallbacks.clear()
+                self.fallback_stamps.clear()
         except BaseException:
             self._release()
             raise
@@ -293,7 +302,7 @@ class TrialDriver:
     def _release(self):
         """Run on after a failed step; a failure to do so must not hide the first one."""
         try:
-            self.hold(False)
+            self.hold(False, timeout=5.0)
         except Exception as e:  # noqa: BLE001 -- the caller re-raises the first error
             rospy.logwarn("trial: could not release the simulator's hold: %s", e)
 

@@ -74,6 +74,7 @@ def _stop_stragglers(pids, grace=10.0):
             groups.add(os.getpgid(pid))
         except ProcessLookupError:
             continue
+    groups.discard(os.getpgrp())  # never this process's own group (a pid reused meanwhile could lead there)
     for sig, wait in ((signal.SIGINT, grace), (signal.SIGKILL, 0.0)):
         for g in list(groups):
             try:
@@ -147,10 +148,11 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
         # A master of its own: `roslaunch -p PORT` would join another trial's master that took the port first.
         master, env["ROS_MASTER_URI"] = own_master(env, log=log)
         row["master"] = env["ROS_MASTER_URI"]
-        # roslaunch starts rosout (/rosout_agg, the rosout log) only with a master of its own.
-        rosout = subprocess.Popen(["rosrun", "rosout", "rosout"], stdout=log, stderr=subprocess.STDOUT, env=env,
-                                  cwd=out_dir, start_new_session=True)
+        rosout = None
         try:
+            # roslaunch starts rosout (/rosout_agg, the rosout log) only with a master of its own.
+            rosout = subprocess.Popen(["rosrun", "rosout", "rosout"], stdout=log, stderr=subprocess.STDOUT, env=env,
+                                      cwd=out_dir, start_new_session=True)
             # The trial driver starts the recorder itself, with the simulator held, before the reset that begins
             # the trial (scripts/trial_driver): the bag holds the trial from its t = 0 state.
             proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=out_dir,
@@ -164,7 +166,8 @@ def run(params, out_dir, time_limit=300.0, record=True, analyze=True, plots=Fals
             _kill_group(proc)
             _stop_stragglers(nodes)
         finally:
-            _kill_group(rosout, grace=5.0)
+            if rosout is not None:
+                _kill_group(rosout, grace=5.0)
             _kill_group(master, grace=5.0)
     row.update({"status": status, "returncode": rc, "wall_time": time.monotonic() - start})
     live = None

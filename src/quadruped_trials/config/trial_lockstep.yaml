@@ -1,8 +1,0 @@
-# Lockstep bounds of a trial (launch/trial.launch loads this after the bringup YAML, before the trial's
-# overrides). The sweep's workers share the cores: on a loaded machine wait (wall clock) for each cycle's inputs
-# rather than run a cycle without them, which would make the trial another trial (the trial driver reports such
-# cycles as fallbacks). The same bounds as quadruped_bringup's trial tests (test/sim_trial.launch).
-sim_node:
-  lockstep_timeout: 2.0     # [s, wall] a step waits this long for its /joint_commands (sim.yaml: 0.5)
-gait_node:
-  lockstep_imu_wait: 1.5    # [s, wall] a cycle waits this long for its /imu/data, below lockstep_timeout (gait.yaml: 0.4)
