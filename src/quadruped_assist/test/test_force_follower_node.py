@@ -73,7 +73,9 @@ class ForceFollowerNodeTest(unittest.TestCase):
             time.sleep(0.003)
 
     def samples(self, fx, n):
-        """n samples of force fx [N], one per DT of sim time; returns the stamp of the last one."""
+        """n samples of force fx [N], one per DT of sim time, each sent once the follower answered the one before
+        (its force queue holds 10: on a loaded machine a faster stream lost samples, and a test phase then began
+        from another filter state); returns the stamp of the last one."""
         for _ in range(n):
             self.__class__.t += DT
             self.set_clock(self.t)
@@ -82,9 +84,18 @@ class ForceFollowerNodeTest(unittest.TestCase):
             msg.header.frame_id = "loadcell_link"
             msg.wrench.force.x = fx
             self.force_pub.publish(msg)
-            time.sleep(0.004)
-        time.sleep(0.2)  # let the last replies arrive
+            self.wait_reply(self.t)
         return self.t
+
+    def wait_reply(self, stamp, timeout=10.0):
+        """Until the command answering the sample stamped `stamp` has arrived (the timeout bounds a hung node)."""
+        end = time.time() + timeout
+        while time.time() < end:
+            with self.lock:
+                if any(abs(self.effect_of(m) - stamp) < 1e-6 for m in self.cmds[-20:]):
+                    return
+            time.sleep(0.001)
+        self.fail("no command answering the force sample stamped %.4f within %.0f s" % (stamp, timeout))
 
     def effect_of(self, m):
         """The time a command was computed for: its stamp less the follower's command_delay."""
