@@ -19,10 +19,11 @@
   <param name="force_follower/mode" value="$(arg follower_mode)"/>
   <param name="force_follower/require_button" value="$(arg require_button)"/>
   <param name="sim_node/physics/seed" value="1"/>
-  <!-- Identical runs on a loaded machine: wait (wall clock) rather than run a cycle without its inputs
-       (as sim_trial.launch). -->
-  <param name="sim_node/lockstep_timeout" value="2.0"/>
-  <param name="gait_node/lockstep_imu_wait" value="1.5"/>
+  <!-- Identical runs on a loaded machine: wait (wall clock) rather than run a cycle without its inputs. The
+       bounds of the determinism test (sim_determinism.launch): with 2 s / 1.5 s the force chain (follower and mux,
+       two processes) missed the bound 4 times in one trial while CI ran two test packages at once. -->
+  <param name="sim_node/lockstep_timeout" value="10.0"/>
+  <param name="gait_node/lockstep_imu_wait" value="8.0"/>
   <param name="sim_node/human/mode" value="walker"/>
   <param name="sim_node/human/start_time" value="$(arg start_time)"/>
 </launch>
