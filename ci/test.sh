@@ -30,26 +30,12 @@ find build -path '*/test_results/*' \( -name '*.xml' -o -name '*.txt' \) -delete
 packages=$(catkin list --unformatted --quiet)
 catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD_JOBS:-$(nproc)}" \
   --catkin-make-args tests -- $packages
-run_package_tests()  # package: its run_tests target; prints one line (exit status, wall time), the log on failure
-{
-  local pkg="$1" start rc
-  set -o pipefail  # (bash -c does not inherit it) a failed `catkin build --get-env` fails the job
-  start=$(date +%s)
-  (cd "$WS/build/$pkg" && catkin build --get-env "$pkg" | catkin env -si make -j1 run_tests) \
-    > "$WS/build/run_tests_$pkg.log" 2>&1
-  rc=$?
-  echo "run_tests $pkg: exit $rc, $(($(date +%s) - start)) s"
-  [ "$rc" -eq 0 ] || tail -60 "$WS/build/run_tests_$pkg.log"
-  return "$rc"
-}
-export -f run_package_tests
-longest_first="quadruped_bringup quadruped_trials"
-ordered="$longest_first $(printf '%s\n' $packages | grep -vxF -e quadruped_bringup -e quadruped_trials | tr '\n' ' ')"
-printf '%s\n' $ordered | xargs -P 2 -I{} bash -c 'run_package_tests "$1"' _ {} | tee "$WS/build/run_tests.txt"
-# Packages whose run_tests target failed (a test target failed to build, or a test binary crashed before writing
-# its results): each one more failed case.
-failed_jobs=$(grep -cE '^run_tests .*: exit [1-9]' "$WS/build/run_tests.txt")
-run_status=$failed_jobs
+# Two packages at a time without catkin's order (run_package_tests, 12-13 min) exposed load-sensitive tests: 3 of
+# 4 full runs had one failure each. Until those are fixed, catkin's own order (-p 2; about 18 min).
+catkin build --no-status --no-notify --no-deps --continue-on-failure -j 1 -p 2 \
+  --catkin-make-args run_tests -- $packages
+run_status=$?  # non-zero when a test target failed to build or a test binary crashed before writing results
+failed_jobs=$((run_status != 0))
 
 echo
 echo "===== catkin_test_results ====="

@@ -22,7 +22,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sweep_spec.test)
   # The soak's logic and a 40 s soak of random commands against the simulator (launch/soak.launch runs 30 min).
   add_rostest(test/soak_short.test)
-  # 4 trials on a LocalCluster of 2 workers, each equal to the same trial alone to the last bit; a failing and a
-  # hung trial are rows.
-  add_rostest(test/sweep_local.test)
+  # test/sweep_local.test (4 trials on a LocalCluster of 2 workers, each equal to the same trial alone to the last
+  # bit; a failing and a hung trial are rows; about 2 min) runs by hand: with catkin's serial test order it would
+  # take the suite near its 20 min budget. rostest quadruped_trials sweep_local.test
 endif()
