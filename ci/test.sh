@@ -21,17 +21,13 @@ ws_source
 
 # Old results would be counted again: start from none.
 find build -path '*/test_results/*' \( -name '*.xml' -o -name '*.txt' \) -delete 2>/dev/null || true
-# Test binaries build in parallel. The tests run one at a time within a package (make -j1) and two packages at
-# a time: the simulator trials are reproducible whatever the load (every input is part of the lockstep:
-# quadruped_gait README "Identical runs"), and the node tests assert behaviour, never timing. Not through
-# `catkin build -p 2 run_tests`: it keeps the dependency order, so quadruped_trials' tests waited for
-# quadruped_bringup's (8 min) with one core idle; tests need only the built workspace. Each job is what catkin
-# runs for run_tests (make in the package's build space, in its environment), the longest first.
+# Test binaries build in parallel; the tests run in catkin's dependency order, one at a time within a package
+# (make -j1), two packages at a time where the order allows (-p 2).
 packages=$(catkin list --unformatted --quiet)
 catkin build --no-status --no-notify --no-deps --continue-on-failure -j "${BUILD_JOBS:-$(nproc)}" \
   --catkin-make-args tests -- $packages
-# Two packages at a time without catkin's order (run_package_tests, 12-13 min) exposed load-sensitive tests: 3 of
-# 4 full runs had one failure each. Until those are fixed, catkin's own order (-p 2; about 18 min).
+# Two packages at a time regardless of that order ran in 12-13 min but exposed load-sensitive tests: 3 of 4 full
+# runs had one failure each (a node test with a 10-message queue, a walker trial, an odometry trial).
 catkin build --no-status --no-notify --no-deps --continue-on-failure -j 1 -p 2 \
   --catkin-make-args run_tests -- $packages
 run_status=$?  # non-zero when a test target failed to build or a test binary crashed before writing results
